@@ -1,0 +1,335 @@
+// OutputFile (output_file.hpp; docs/hardening.md, "Outputs"): atomic
+// replacement of regular files, write-through for devices, FIFOs and
+// sockets, symlinks resolved, directories refused, every error reported.
+// Degenerate cases: an empty path is an error; "-" is standard output; a
+// dangling symlink is refused; a temporary name that does not fit the
+// signal-cleanup table (more than max_slots at once, or a path longer than
+// PATH_MAX) is still removed by abort()/the destructor, only not by a signal.
+#include "formats/output_file.hpp"
+
+#include <fcntl.h>
+#include <limits.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
+
+namespace alhazen::formats {
+
+namespace {
+
+// ---- signal-safe cleanup of temporaries -----------------------------------
+// A fixed table (no allocation in the handler): state 0 free, 1 being filled
+// or emptied, 2 armed (the handler unlinks its path).
+constexpr int max_slots = 64;
+struct Slot {
+    std::atomic<int> state{0};
+    char path[PATH_MAX];
+};
+Slot slots[max_slots];
+
+extern "C" void cleanup_on_signal(int sig) {
+    for (auto& s : slots)
+        if (s.state.load(std::memory_order_acquire) == 2) ::unlink(s.path);
+    // SA_RESETHAND restored the default disposition: re-raise so the process
+    // ends by the signal, as it would have without the handler.
+    ::raise(sig);
+}
+
+void install_handlers() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+            struct sigaction old {};
+            if (::sigaction(sig, nullptr, &old) != 0) continue;
+            if ((old.sa_flags & SA_SIGINFO) || old.sa_handler != SIG_DFL) continue;  // keep the program's choice
+            struct sigaction sa {};
+            sa.sa_handler = cleanup_on_signal;
+            sigemptyset(&sa.sa_mask);
+            sa.sa_flags = SA_RESETHAND;
+            ::sigaction(sig, &sa, nullptr);
+        }
+    });
+}
+
+int arm_slot(const std::string& path) noexcept {
+    if (path.size() >= PATH_MAX) return -1;
+    for (int i = 0; i < max_slots; ++i) {
+        int expected = 0;
+        if (slots[i].state.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
+            std::memcpy(slots[i].path, path.c_str(), path.size() + 1);
+            slots[i].state.store(2, std::memory_order_release);
+            return i;
+        }
+    }
+    return -1;
+}
+
+void disarm_slot(int& i) noexcept {
+    if (i < 0) return;
+    slots[i].state.store(1, std::memory_order_release);
+    slots[i].path[0] = '\0';
+    slots[i].state.store(0, std::memory_order_release);
+    i = -1;
+}
+
+// ---- helpers ----------------------------------------------------------------
+std::string quoted(const std::string& p) { return "'" + p + "'"; }
+
+std::string describe(const std::string& what, const std::string& path, int err) {
+    return what + " " + quoted(path) + ": " + std::strerror(err);
+}
+
+std::string dir_of(const std::string& p) {
+    auto slash = p.rfind('/');
+    if (slash == std::string::npos) return ".";
+    if (slash == 0) return "/";
+    return p.substr(0, slash);
+}
+
+std::string base_of(const std::string& p) {
+    auto slash = p.rfind('/');
+    return slash == std::string::npos ? p : p.substr(slash + 1);
+}
+
+mode_t current_umask() {
+    // umask cannot be read without setting it; restored at once.
+    mode_t m = ::umask(022);
+    ::umask(m);
+    return m;
+}
+
+constexpr std::size_t buffer_size = 1 << 20;
+
+}  // namespace
+
+OutputFile::OutputFile(OutputFile&& o) noexcept
+    : path_(std::move(o.path_)), target_(std::move(o.target_)), tmp_(std::move(o.tmp_)), stream_(o.stream_),
+      buffer_(std::move(o.buffer_)), kind_(o.kind_), errno_(o.errno_), slot_(o.slot_) {
+    o.stream_ = nullptr;
+    o.kind_ = Kind::closed;
+    o.slot_ = -1;
+    o.tmp_.clear();
+}
+
+OutputFile& OutputFile::operator=(OutputFile&& o) noexcept {
+    if (this != &o) {
+        abort();
+        path_ = std::move(o.path_);
+        target_ = std::move(o.target_);
+        tmp_ = std::move(o.tmp_);
+        stream_ = o.stream_;
+        buffer_ = std::move(o.buffer_);
+        kind_ = o.kind_;
+        errno_ = o.errno_;
+        slot_ = o.slot_;
+        o.stream_ = nullptr;
+        o.kind_ = Kind::closed;
+        o.slot_ = -1;
+        o.tmp_.clear();
+    }
+    return *this;
+}
+
+OutputFile::~OutputFile() { abort(); }
+
+void OutputFile::record_error(int err) noexcept {
+    if (errno_ == 0) errno_ = err ? err : EIO;
+}
+
+void OutputFile::close_stream() noexcept {
+    if (stream_ && stream_ != stdout) std::fclose(stream_);
+    stream_ = nullptr;
+}
+
+void OutputFile::abort() noexcept {
+    close_stream();
+    if (!tmp_.empty()) {
+        ::unlink(tmp_.c_str());
+        tmp_.clear();
+    }
+    disarm_slot(slot_);
+    kind_ = Kind::closed;
+}
+
+bool OutputFile::open(const std::string& path, std::string& error) {
+    abort();
+    path_ = path;
+    target_.clear();
+    errno_ = 0;
+    if (path.empty()) {
+        error = "empty output file name";
+        return false;
+    }
+    if (path == "-") {
+        kind_ = Kind::standard_output;
+        stream_ = stdout;
+        return true;
+    }
+    std::string target = path;
+    struct stat st {};
+    bool exists = ::lstat(path.c_str(), &st) == 0;
+    if (!exists && errno != ENOENT) {
+        error = describe("cannot open", path, errno);
+        return false;
+    }
+    if (exists && S_ISLNK(st.st_mode)) {
+        char* real = ::realpath(path.c_str(), nullptr);
+        if (!real) {
+            int e = errno;
+            error = e == ENOENT ? "cannot open " + quoted(path) + ": a symbolic link whose target does not exist"
+                                : describe("cannot resolve the symbolic link", path, e);
+            return false;
+        }
+        target = real;
+        std::free(real);
+        if (::stat(target.c_str(), &st) != 0) {
+            error = describe("cannot open", path, errno);
+            return false;
+        }
+    }
+    target_ = target;
+    if (exists && S_ISDIR(st.st_mode)) {
+        error = "cannot write " + quoted(path) + ": it is a directory";
+        return false;
+    }
+    if (exists && !S_ISREG(st.st_mode)) {
+        // Device, FIFO or socket: write through, never create or truncate.
+        int fd = ::open(target.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+        if (fd < 0) {
+            error = describe("cannot open", path, errno);
+            return false;
+        }
+        stream_ = ::fdopen(fd, "wb");
+        if (!stream_) {
+            error = describe("cannot open", path, errno);
+            ::close(fd);
+            return false;
+        }
+        kind_ = Kind::write_through;
+    } else {
+        // Absent or regular: a unique temporary beside the target.
+        std::string tmpl = dir_of(target) + "/." + base_of(target) + ".XXXXXX.tmp";
+        std::string buf = tmpl;
+        install_handlers();
+        // Block the cleanup signals while the name is created and armed so a
+        // signal cannot strand it between mkstemps and arm_slot.
+        sigset_t block, old;
+        sigemptyset(&block);
+        sigaddset(&block, SIGINT);
+        sigaddset(&block, SIGTERM);
+        sigaddset(&block, SIGHUP);
+        pthread_sigmask(SIG_BLOCK, &block, &old);
+        int fd = ::mkostemps(buf.data(), 4, O_CLOEXEC);
+        int e = errno;
+        if (fd >= 0) {
+            tmp_ = buf;
+            slot_ = arm_slot(tmp_);
+        }
+        pthread_sigmask(SIG_SETMASK, &old, nullptr);
+        if (fd < 0) {
+            struct stat dst {};
+            if (::stat(dir_of(target).c_str(), &dst) != 0 || !S_ISDIR(dst.st_mode))
+                error = "cannot write " + quoted(path) + ": its directory " + quoted(dir_of(target)) +
+                        " does not exist";
+            else
+                error = describe("cannot create a temporary file for", path, e);
+            return false;
+        }
+        mode_t mode = exists ? (st.st_mode & 07777) : (0666 & ~current_umask());
+        if (::fchmod(fd, mode) != 0) {
+            error = describe("cannot set the mode of the temporary file for", path, errno);
+            ::close(fd);
+            abort();
+            return false;
+        }
+        stream_ = ::fdopen(fd, "wb");
+        if (!stream_) {
+            error = describe("cannot open", path, errno);
+            ::close(fd);
+            abort();
+            return false;
+        }
+        kind_ = Kind::atomic_replace;
+    }
+    buffer_.reset(new char[buffer_size]);
+    std::setvbuf(stream_, buffer_.get(), _IOFBF, buffer_size);
+    return true;
+}
+
+bool OutputFile::write(std::string_view bytes) {
+    if (!stream_ || errno_) return false;
+    if (bytes.empty()) return true;
+    errno = 0;
+    if (std::fwrite(bytes.data(), 1, bytes.size(), stream_) != bytes.size()) {
+        record_error(errno);
+        return false;
+    }
+    return true;
+}
+
+bool OutputFile::commit(std::string& error) {
+    const std::string name = kind_ == Kind::standard_output ? std::string("standard output") : quoted(path_);
+    if (!stream_) {
+        error = "cannot write " + (path_.empty() ? std::string("an output that was never opened") : name) +
+                ": not open";
+        return false;
+    }
+    auto fail = [&](int e) {
+        error = "write error on " + name + ": " + std::strerror(e ? e : EIO);
+        if (kind_ == Kind::standard_output) {
+            stream_ = nullptr;
+            kind_ = Kind::closed;
+        } else {
+            abort();
+        }
+        return false;
+    };
+    errno = 0;
+    if (std::fflush(stream_) != 0) record_error(errno);
+    if (std::ferror(stream_)) record_error(errno);
+    if (errno_) return fail(errno_);
+    if (kind_ == Kind::standard_output) {
+        stream_ = nullptr;
+        kind_ = Kind::closed;
+        return true;
+    }
+    if (kind_ == Kind::atomic_replace && ::fsync(fileno(stream_)) != 0) return fail(errno);
+    std::FILE* f = stream_;
+    stream_ = nullptr;
+    if (std::fclose(f) != 0) return fail(errno);
+    if (kind_ == Kind::atomic_replace) {
+        if (::rename(tmp_.c_str(), target_.c_str()) != 0) return fail(errno);
+        tmp_.clear();
+        disarm_slot(slot_);
+        int dfd = ::open(dir_of(target_).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+        if (dfd >= 0) {
+            // The rename is done; a directory that cannot be fsynced (some
+            // file systems return EINVAL) does not undo it.
+            int rc = ::fsync(dfd);
+            int e = errno;
+            ::close(dfd);
+            if (rc != 0 && e != EINVAL && e != EROFS) {
+                kind_ = Kind::closed;
+                error = "cannot sync the directory of " + name + ": " + std::strerror(e);
+                return false;
+            }
+        }
+    }
+    kind_ = Kind::closed;
+    return true;
+}
+
+bool write_output_file(const std::string& path, std::string_view text, std::string& error) {
+    OutputFile f;
+    if (!f.open(path, error)) return false;
+    f.write(text);
+    return f.commit(error);
+}
+
+}  // namespace alhazen::formats

@@ -1,7 +1,9 @@
 // `alhazen generate`: writes a certified reference dataset
 // (docs/datasets.md, "generate").  Option parsing, the output file protocol
-// (FILE.tmp renamed to FILE only on success, then FILE.manifest.json written
-// the same way) and the progress line; the work is datasets::generate.
+// (formats::OutputFile: a regular FILE is written to a unique temporary and
+// renamed only on success, then FILE.manifest.json the same way; a device,
+// FIFO or symlink target is written through, never replaced) and the
+// progress line; the work is datasets::generate.
 // Degenerate cases: a bad option value is a usage error (exit 2) naming the
 // option; a write error or a record the solver failed on gives exit 1 (the
 // temporary file is removed on a write error).
@@ -15,6 +17,7 @@
 
 #include "cli/command.hpp"
 #include "datasets/generate.hpp"
+#include "formats/output_file.hpp"
 
 namespace alhazen::cli {
 
@@ -35,7 +38,8 @@ const char* const generate_help =
     "                     near, exact); default all; see --list-families\n"
     "  --list-families    print the families and exit\n"
     "  --format F         jsonl (default) or csv\n"
-    "  --output FILE      write FILE (via FILE.tmp, renamed on success) and\n"
+    "  --output FILE      write FILE (a regular file atomically: a unique temporary\n"
+    "                     renamed on success; a device or FIFO written through) and\n"
     "                     FILE.manifest.json; default standard output, no manifest\n"
     "  --manifest FILE    write the manifest to FILE (also with standard output)\n"
     "  --shard K/N        write only shard K of N (1 <= K <= N): the N shards\n"
@@ -71,17 +75,6 @@ std::string human(double v) {
     else if (v >= 1e3) std::snprintf(buf, sizeof buf, "%.1fk", v / 1e3);
     else std::snprintf(buf, sizeof buf, "%.0f", v);
     return buf;
-}
-
-bool write_file_atomically(const std::string& path, const std::string& text) {
-    std::string tmp = path + ".tmp";
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) return false;
-    bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-    ok = (std::fclose(f) == 0) && ok;
-    if (ok) ok = std::rename(tmp.c_str(), path.c_str()) == 0;
-    if (!ok) std::remove(tmp.c_str());
-    return ok;
 }
 
 int run_generate(int argc, char** argv) {
@@ -155,18 +148,15 @@ int run_generate(int argc, char** argv) {
     if (!output.empty() && manifest.empty()) manifest = output + ".manifest.json";
     const bool show = progress == 1 || (progress == -1 && isatty(fileno(stderr)));
 
-    std::FILE* out = stdout;
-    std::string tmp;
-    if (!output.empty()) {
-        tmp = output + ".tmp";
-        out = std::fopen(tmp.c_str(), "wb");
-        if (!out) {
-            std::fprintf(stderr, "alhazen generate: cannot open '%s' for writing: %s\n", tmp.c_str(), std::strerror(errno));
+    formats::OutputFile outfile;
+    {
+        std::string err;
+        if (!outfile.open(output.empty() ? std::string("-") : output, err)) {
+            std::fprintf(stderr, "alhazen generate: %s\n", err.c_str());
             return 1;
         }
-        static char buffer[1 << 20];
-        std::setvbuf(out, buffer, _IOFBF, sizeof buffer);
     }
+    std::FILE* out = outfile.stream();
     auto t0 = std::chrono::steady_clock::now();
     auto last = t0;
     datasets::ProgressFn report;
@@ -188,22 +178,29 @@ int run_generate(int argc, char** argv) {
     try {
         s = datasets::generate(opt, out, report);
     } catch (const std::exception& e) {
-        if (!tmp.empty()) std::fclose(out), std::remove(tmp.c_str());
+        outfile.abort();
         return usage(e.what());
     }
-    bool ok = !s.write_failed && std::fflush(out) == 0;
-    if (!tmp.empty()) {
-        ok = (std::fclose(out) == 0) && ok;
-        if (ok) ok = std::rename(tmp.c_str(), output.c_str()) == 0;
-        if (!ok) std::remove(tmp.c_str());
-    }
-    if (!ok) {
-        std::fprintf(stderr, "alhazen generate: write error on '%s'\n", output.empty() ? "standard output" : output.c_str());
-        return 1;
-    }
-    if (!manifest.empty() && !write_file_atomically(manifest, datasets::manifest_json(opt, s, output))) {
-        std::fprintf(stderr, "alhazen generate: cannot write the manifest '%s'\n", manifest.c_str());
-        return 1;
+    {
+        std::string err;
+        // A failed fwrite sets the stream's error flag, which commit reports
+        // with strerror; a write_failed without it is reported here.
+        bool ok;
+        if (s.write_failed && !std::ferror(out)) {
+            outfile.abort();
+            err = "write error on " + (output.empty() ? std::string("standard output") : "'" + output + "'");
+            ok = false;
+        } else {
+            ok = outfile.commit(err);
+        }
+        if (!ok) {
+            std::fprintf(stderr, "alhazen generate: %s\n", err.c_str());
+            return 1;
+        }
+        if (!manifest.empty() && !formats::write_output_file(manifest, datasets::manifest_json(opt, s, output), err)) {
+            std::fprintf(stderr, "alhazen generate: cannot write the manifest: %s\n", err.c_str());
+            return 1;
+        }
     }
     if (show)
         std::fprintf(stderr, "generate: %llu records, %llu bytes in %.2fs; CPU: cases+solver %.2fs, formatting %.2fs; %llu exact fallbacks\n",

@@ -1,10 +1,12 @@
 // No output lost (issue 5, item 4; docs/hardening.md, "Interrupted runs and
 // closed pipes"):
-//   - `alhazen generate --output F` writes F.tmp and renames it to F only on
-//     success: a run killed by SIGINT, SIGTERM or SIGKILL while writing must
-//     leave no file under the name F (and an F that existed before must be
-//     left byte for byte as it was), and a run that completes leaves F and
-//     F.manifest.json and no F.tmp;
+//   - `alhazen generate --output F` writes a unique temporary .F.XXXXXX.tmp
+//     (formats::OutputFile) and renames it to F only on success: a run
+//     killed by SIGINT, SIGTERM or SIGKILL while writing must leave no file
+//     under the name F (and an F that existed before must be left byte for
+//     byte as it was); SIGINT and SIGTERM also remove the temporary (only
+//     SIGKILL, which cannot be handled, leaves it); a run that completes
+//     leaves F and F.manifest.json and no temporary;
 //   - output to a pipe whose reader has gone (`alhazen solve ... | head -1`)
 //     ends cleanly: with the default SIGPIPE disposition the tool is ended by
 //     SIGPIPE or exits with code 1; with SIGPIPE ignored (EPIPE returned by
@@ -14,6 +16,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include <signal.h>
+#include <dirent.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -34,6 +37,24 @@ long file_size(const std::string& path) {
     return ::stat(path.c_str(), &st) == 0 ? static_cast<long>(st.st_size) : -1;
 }
 
+// Returns the path of a temporary of `out` (.BASE.XXXXXX.tmp in its
+// directory), or "" when there is none.
+std::string find_temporary(const std::string& out) {
+    const auto slash = out.rfind('/');
+    const std::string dir = out.substr(0, slash), prefix = "." + out.substr(slash + 1) + ".";
+    std::string found;
+    if (DIR* d = ::opendir(dir.c_str())) {
+        while (dirent* e = ::readdir(d)) {
+            const std::string n = e->d_name;
+            if (n.size() > prefix.size() + 4 && n.compare(0, prefix.size(), prefix) == 0 &&
+                n.compare(n.size() - 4, 4, ".tmp") == 0)
+                found = dir + "/" + n;
+        }
+        ::closedir(d);
+    }
+    return found;
+}
+
 // A generate run long enough to be interrupted while writing.
 std::vector<std::string> long_generate(const std::string& out) {
     return {ALHAZEN_CLI_PATH, "generate", "--count", "100000000", "--families", "generic", "--threads", "1",
@@ -41,7 +62,7 @@ std::vector<std::string> long_generate(const std::string& out) {
 }
 
 // Starts a long generate into `out`, waits until it has written part of
-// out.tmp, sends `sig`, and returns how it ended.
+// its temporary, sends `sig`, and returns how it ended.
 ProcessResult interrupt_generate(const TempDir& dir, const std::string& out, int sig, bool& started) {
     ProcessResult r;
     pid_t pid = spawn(long_generate(out), "", dir.file("gen.stdout"), dir.file("gen.stderr"));
@@ -49,7 +70,8 @@ ProcessResult interrupt_generate(const TempDir& dir, const std::string& out, int
     const auto t0 = std::chrono::steady_clock::now();
     started = false;
     while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(static_cast<long>(30 * timeout_scale()))) {
-        if (file_size(out + ".tmp") > 0) {
+        const std::string tmp = find_temporary(out);
+        if (!tmp.empty() && file_size(tmp) > 0) {
             started = true;
             break;
         }
@@ -110,7 +132,7 @@ BOOST_AUTO_TEST_CASE(completed_generate_renames_and_leaves_no_tmp) {
     BOOST_TEST(r.exited);
     BOOST_TEST(r.code == 0, describe(r) << " " << r.err);
     BOOST_TEST(file_size(out) > 0);
-    BOOST_TEST(!file_exists(out + ".tmp"));
+    BOOST_TEST(find_temporary(out).empty(), "temporary left: " << find_temporary(out));
     BOOST_TEST(file_exists(out + ".manifest.json"));
 }
 
@@ -121,14 +143,16 @@ BOOST_AUTO_TEST_CASE(interrupted_generate_leaves_no_truncated_file) {
             const std::string out = dir.file("data.jsonl");
             bool started = false;
             ProcessResult r = interrupt_generate(dir, out, sig, started);
-            BOOST_TEST(started, "generate did not start writing " << out << ".tmp: " << describe(r) << " " << r.err);
+            BOOST_TEST(started, "generate did not start writing a temporary of " << out << ": " << describe(r) << " " << r.err);
             BOOST_TEST(!r.timed_out, "generate did not stop after the signal");
             // Either ended by the signal, or it handled it and exited non-zero.
             BOOST_TEST((r.signaled ? r.signal == sig : (r.exited && r.code != 0)), describe(r));
             BOOST_TEST(!file_exists(out), "a file exists under the final name after " << describe(r));
             BOOST_TEST(!file_exists(out + ".manifest.json"));
-            BOOST_TEST_MESSAGE("signal " << sig << ": " << describe(r) << "; " << out << ".tmp "
-                                         << (file_exists(out + ".tmp") ? "left behind" : "removed"));
+            if (sig != SIGKILL)
+                BOOST_TEST(find_temporary(out).empty(), "the temporary was left behind: " << find_temporary(out));
+            BOOST_TEST_MESSAGE("signal " << sig << ": " << describe(r) << "; temporary "
+                                         << (find_temporary(out).empty() ? "removed" : "left behind"));
         }
     }
 }

@@ -22,6 +22,13 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
 pkg_check_modules(GMP REQUIRED IMPORTED_TARGET gmp gmpxx)
 find_package(Threads REQUIRED)
+# fast_float (header only, Debian libfast-float-dev): correctly rounded
+# decimal-to-binary64 conversion for --numbers double (src/core/number_parse.cpp).
+include(CheckIncludeFileCXX)
+check_include_file_cxx(fast_float/fast_float.h ALHAZEN_HAVE_FAST_FLOAT)
+if(NOT ALHAZEN_HAVE_FAST_FLOAT)
+  message(FATAL_ERROR "fast_float/fast_float.h not found: install libfast-float-dev (scripts/install-deps.sh)")
+endif()
 
 # --- Common compile options (docs/numeric.md) --------------------------------
 # The error bounds of the floating-point filters assume IEEE-754 binary64,
@@ -79,6 +86,12 @@ if(ALHAZEN_CLI_SOURCES)
   add_executable(alhazen_cli ${ALHAZEN_CLI_SOURCES})
   set_target_properties(alhazen_cli PROPERTIES OUTPUT_NAME alhazen)
   target_include_directories(alhazen_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  # The option parser (src/cli/app.hpp): CLI11, header-only (Debian libcli11-dev).
+  find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp)
+  if(NOT CLI11_INCLUDE_DIR)
+    message(FATAL_ERROR "CLI11 not found (CLI/CLI.hpp): install libcli11-dev (scripts/install-deps.sh)")
+  endif()
+  target_include_directories(alhazen_cli SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
   target_link_libraries(alhazen_cli PRIVATE alhazen alhazen_options CGAL::CGAL PkgConfig::MPFR PkgConfig::GMP Threads::Threads)
   install(TARGETS alhazen_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

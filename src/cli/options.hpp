@@ -16,16 +16,11 @@
 #include <vector>
 
 #include "alhazen/alhazen.hpp"
+#include "cli/app.hpp"
 #include "formats/records.hpp"
 
 namespace alhazen::cli {
 
-/// Exit codes (docs/cli.md, "Exit codes").
-inline constexpr int exit_ok = 0;
-inline constexpr int exit_record_errors = 1;
-inline constexpr int exit_usage = 2;
-
-enum class Format { jsonl, csv };
 
 /// What a command accepts beyond the common input options.
 struct OptionSpec {

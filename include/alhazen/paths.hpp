@@ -12,16 +12,21 @@ namespace alhazen {
 
 /// The answer of the fast path: the classification is exact (filtered
 /// predicates with exact fallback); N is a double approximation whose error
-/// bound is stated in docs/paths.md.  n is valid only when status == reflects
-/// and is then always finite.
+/// bound is stated in docs/paths.md.  n is valid only when status == reflects;
+/// it is finite unless a coordinate of the exact N lies beyond the binary64
+/// range (then that coordinate is the correctly rounded +-infinity).
 struct FastResult {
     Classification classification;
     std::array<double, 3> n{};
 };
 
 /// Returns the exact classification of `q` and an approximation of N
-/// computed in double arithmetic (docs/paths.md, "Fast path").
-FastResult solve_fast(const DoubleQuery& q) noexcept;
+/// computed in double arithmetic (docs/paths.md, "Fast path").  Failures are
+/// exceptions, never answers: throws std::invalid_argument naming the field
+/// when an input is NaN or infinite (require_finite; the same as
+/// solve_certified, solve_exact and classify), and lets the exact fallback's
+/// exceptions through (std::bad_alloc, a resource limit; docs/numeric.md).
+FastResult solve_fast(const DoubleQuery& q);
 
 /// Counters of the certified path; add()-able across threads and batches.
 struct CertifiedStats {
@@ -40,7 +45,9 @@ struct CertifiedStats {
 /// Returns exactly what solve_exact(q, opt) returns (status, flags, rounded
 /// N, and enclosures containing N of width <= 2^-opt.bits), proving a
 /// floating-point result correct and using exact arithmetic only where that
-/// proof fails; `stats`, when given, counts the fallbacks.
+/// proof fails; `stats`, when given, counts the fallbacks.  Throws what solve_exact
+/// throws, and std::invalid_argument naming the field for a NaN or infinite
+/// input (require_finite).
 Result solve_certified(const Query& q, const SolveOptions& opt = {}, CertifiedStats* stats = nullptr);
 
 /// Returns the answer of the chosen path; for Path::fast the enclosures are
@@ -48,8 +55,15 @@ Result solve_certified(const Query& q, const SolveOptions& opt = {}, CertifiedSt
 Result solve(const Query& q, Path path, const SolveOptions& opt = {}, CertifiedStats* stats = nullptr);
 
 /// Returns, in input order, solve(queries[i], path, opt) for every i, using
-/// `threads` worker threads (0 = all cores).  The output is identical for any
-/// thread count.  `stats`, when given, receives the summed counters.
+/// min(threads, max 256, queries.size()) worker threads (0 = all cores; a
+/// thread that cannot start means fewer workers, docs/threads.md).  The
+/// output is identical for any thread count.  A record whose solve throws
+/// (std::bad_alloc, a resource limit, the fast path given a non-binary64
+/// input) does not stop the batch: its Result has a non-empty `error`
+/// ("memory exhausted", the exception's what(), or "internal error") and
+/// every other Result is its answer.  Throws std::invalid_argument, before
+/// any work, only when opt.bits is outside [1, max_bits].  `stats`, when
+/// given, receives the summed counters (a failed record counts what it did).
 std::vector<Result> solve_batch(const std::vector<Query>& queries, Path path, const SolveOptions& opt = {},
                                 unsigned threads = 0, CertifiedStats* stats = nullptr);
 

@@ -3,10 +3,15 @@
 // Plain value types only: no CGAL, GMP or MPFR type appears in any public
 // header (docs/architecture.md, "Compilation firewall").  Every number that
 // enters the library is exact: a binary64 value is the dyadic rational it
-// denotes, and text is parsed to the rational it denotes (docs/numeric.md).
+// denotes, and text is parsed to the rational it denotes (NumberMode::exact,
+// the default) or first rounded to the nearest binary64 value
+// (NumberMode::binary64), docs/numeric.md, "Number modes".  Degenerate
+// inputs: a Number or DoubleQuery holding NaN or an infinity is rejected by
+// every solver with std::invalid_argument naming the field (require_finite).
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -18,10 +23,15 @@ namespace alhazen {
 /// rational number that no binary64 value equals (kept as canonical text).
 class Number {
 public:
-    /// Constructs the exact value of `v`; `v` must be finite (NaN and
-    /// infinities are rejected by parse(); constructing one from them is a
-    /// contract violation and yields is_finite_double() == false).
+    /// Constructs the exact value of `v`.  `v` should be finite: parse_number()
+    /// never yields NaN or an infinity; a Number constructed from one has
+    /// is_finite() == false, and every solver then throws
+    /// std::invalid_argument naming the field (require_finite()).
     Number(double v = 0.0) noexcept : value_(v), is_double_(true) {}
+
+    /// Returns true unless the Number was constructed from NaN or an
+    /// infinity (every parsed Number is finite).
+    bool is_finite() const noexcept { return !is_double_ || std::isfinite(value_); }
 
     /// True when the value is exactly a binary64 value (then as_double()
     /// returns it exactly).
@@ -65,12 +75,35 @@ inline constexpr std::size_t max_number_chars = 100000;
 /// afford (docs/numeric.md, "Resource limits").
 inline constexpr std::size_t max_number_bits = 4096;
 
+/// How numeric text becomes a Number (docs/numeric.md, "Number modes").
+enum class NumberMode : std::uint8_t {
+    /// The rational number the text denotes, never rounded ("0.1" is 1/10).
+    exact,
+    /// The binary64 value nearest to the number the text denotes (round to
+    /// nearest, ties to even, subnormals included), as strtod rounds it:
+    /// the numbers a program that printed its doubles computed with.
+    binary64,
+};
+
 /// Returns the exact value of `text`: a decimal ("0.1" is 1/10, "1e-3",
 /// "-2.5E+7"), a C99 hexadecimal float ("0x1.8p+1"), an integer, or a
 /// rational "p/q" whose parts are integers; or an error naming the reason.
 /// Never rounds.  NaN, infinities, over-long fields and numbers of more than
-/// max_number_bits bits (numerator or denominator) are errors.
+/// max_number_bits bits (numerator or denominator) are errors.  Same as
+/// parse_number(text, NumberMode::exact).
 NumberParse parse_number(std::string_view text);
+
+/// Returns the number `text` denotes (same grammar as above) read in `mode`.
+/// NumberMode::exact: as parse_number(text).  NumberMode::binary64: the
+/// binary64 value nearest to it, guaranteed equal to what strtod returns
+/// for a decimal or hexadecimal float (ties to even; a value below half the
+/// smallest subnormal is +0, and -0 is +0), and the correctly rounded p/q for
+/// a rational; the result is always is_double().  A value whose rounding
+/// overflows (magnitude >= 2^1024 - 2^970) is the error "the value overflows
+/// binary64 ..."; the exponent limit and max_number_bits of exact mode do
+/// not apply (the result is one double: "1e-400000" is +0, "1e400000"
+/// overflows); max_number_chars does.
+NumberParse parse_number(std::string_view text, NumberMode mode);
 
 using Point = std::array<Number, 3>;
 
@@ -96,6 +129,22 @@ Query to_query(const DoubleQuery& q);
 /// Returns true when every input of `q` is exactly a binary64 value (then the
 /// fast path accepts it and the certified path can filter it).
 bool is_double_query(const Query& q) noexcept;
+
+/// The names of the ten inputs, as in messages and the CSV header:
+/// "sx","sy","sz","lx","ly","lz","cx","cy","cz","r".
+inline constexpr std::array<const char*, 10> input_field_names = {"sx", "sy", "sz", "lx", "ly",
+                                                                  "lz", "cx", "cy", "cz", "r"};
+
+/// Returns the name (input_field_names) of the first input of `q` that is
+/// not exactly a binary64 value, or nullptr when is_double_query(q).
+const char* non_double_field(const Query& q) noexcept;
+
+/// Returns normally when every input of `q` is finite; otherwise throws
+/// std::invalid_argument naming the first non-finite field, e.g. "input sx
+/// is NaN (every input must be finite)".  Every solver (solve_exact,
+/// solve_certified, solve_fast, classify) calls it first.
+void require_finite(const Query& q);
+void require_finite(const DoubleQuery& q);
 
 /// The three outcomes of a query (docs/classification.md).
 enum class Status : std::uint8_t {
@@ -188,6 +237,11 @@ struct Result {
     /// Present when requested and status == reflects.
     bool has_algebraic = false;
     AlgebraicDescription algebraic{};
+    /// Empty for an answer; non-empty only in results of solve_batch when
+    /// this record's solve failed (names the reason: "memory exhausted", a
+    /// resource limit, the fast path's binary64 requirement ...); then nothing
+    /// else in this Result is meaningful.
+    std::string error;
 };
 
 /// The paths a query can take (docs/paths.md).

@@ -36,6 +36,23 @@
 // value in lowest terms must have at most max_number_bits bits in its
 // numerator and in its denominator ("number too large"), which every
 // binary64 value meets, so that the exact solver's time stays bounded.
+//
+// NumberMode::binary64 (the same grammar; the result is one double, so the
+// exponent and bit limits do not apply, the character limit does):
+//   decimal   fast_float::from_chars (Lemire's algorithm with its big-integer
+//             fallback: correctly rounded for any number of digits, ties to
+//             even, the same result as glibc's strtod); accepted only when
+//             it consumes the whole field, else the exact parser reports
+//             the syntax error;
+//   hex float the exact rational M 2^P' (P' clamped to keep the top bit in
+//             [2^-1100, 2^1100]: beyond it the value rounds to 0 or
+//             overflows either way) rounded by nearest_double below;
+//   rational  p/q reduced and rounded by nearest_double (integer arithmetic,
+//             ties to even, subnormals).
+//   Overflow: a rounded magnitude of 2^1024 or more (the value >= 2^1024 -
+//   2^970, where strtod returns an infinity) is the error "the value
+//   overflows binary64"; -0 becomes +0, as in exact mode.
+#include <fast_float/fast_float.h>
 #include <gmpxx.h>
 
 #include <algorithm>
@@ -79,6 +96,7 @@ struct Parser {
     std::string_view t;
     std::size_t i = 0;
     std::string error;
+    bool saturate = false;  // binary64 mode: a hex exponent saturates instead of failing
 
     bool at_end() const noexcept { return i >= t.size(); }
     char peek() const noexcept { return at_end() ? '\0' : t[i]; }
@@ -104,11 +122,13 @@ struct Parser {
         if (peek() == '+' || peek() == '-') neg = t[i++] == '-';
         if (!is_digit(peek())) return at_end() ? fail("missing exponent digits") : unexpected();
         long v = 0;
+        const long cap = saturate ? 4000000000L : max_exponent;
         while (!at_end() && is_digit(t[i])) {
-            if (v <= max_exponent) v = v * 10 + (t[i] - '0');
+            if (v <= cap) v = v * 10 + (t[i] - '0');
             ++i;
         }
-        if (v > max_exponent)
+        if (v > cap && saturate) v = cap;
+        if (v > cap)
             return fail("exponent out of range (the limit is |exponent| <= " + std::to_string(max_exponent) + ")");
         value = neg ? -v : v;
         return true;
@@ -140,6 +160,8 @@ struct Parser {
             if (!exponent(e)) return false;
         }
         if (!at_end()) return unexpected();
+        if (e > max_exponent || e < -max_exponent)  // only when saturating (binary64 mode)
+            return fail("exponent out of range (the limit is |exponent| <= " + std::to_string(max_exponent) + ")");
         mpz_class m(mant, 10);
         long net = e - static_cast<long>(n_frac);
         if (m == 0) {
@@ -178,6 +200,13 @@ struct Parser {
             value = 0;
             return true;
         }
+        if (saturate) {
+            // Keep the top bit of m 2^net within [2^-1100, 2^1100]: a value
+            // beyond rounds to 0 (below 2^-1075) or overflows either way.
+            const long top = static_cast<long>(mpz_sizeinbase(m.get_mpz_t(), 2)) + net;
+            if (top > 1100) net += 1100 - top;
+            if (top < -1100) net += -1100 - top;
+        }
         if (net >= 0) {
             mpz_class p = m << static_cast<mp_bitcnt_t>(net);
             value = mpq_class(p);
@@ -205,10 +234,12 @@ struct Parser {
     }
 };
 
-// Returns the binary64 value nearest to |value| (ties to even; ±DBL_MAX
-// beyond the finite range) and whether it equals value exactly.
-double nearest_double(const mpq_class& value, bool& exact) {
+// Returns the binary64 value nearest to value (ties to even; ±DBL_MAX
+// beyond the finite range, and then `overflow` is set) and whether it equals
+// value exactly.
+double nearest_double(const mpq_class& value, bool& exact, bool& overflow) {
     exact = true;
+    overflow = false;
     if (value == 0) return 0.0;
     mpz_class a = abs(value.get_num());
     const mpz_class& q = value.get_den();
@@ -219,6 +250,7 @@ double nearest_double(const mpq_class& value, bool& exact) {
     const double sign = value < 0 ? -1.0 : 1.0;
     if (e > 1023) {
         exact = false;
+        overflow = true;
         return sign * DBL_MAX;
     }
     long k = e >= -1022 ? e - 52 : -1074;
@@ -236,7 +268,10 @@ double nearest_double(const mpq_class& value, bool& exact) {
         if (m == (mpz_class(1) << 53)) {
             m = mpz_class(1) << 52;
             ++k;
-            if (k + 52 > 1023) return sign * DBL_MAX;
+            if (k + 52 > 1023) {
+                overflow = true;
+                return sign * DBL_MAX;
+            }
         }
     }
     return sign * std::ldexp(m.get_d(), static_cast<int>(k));
@@ -321,9 +356,58 @@ bool fast_double(std::string_view t, double& d) {
     return dyadic_double(m / five, net, d);
 }
 
+
+const char* const overflow_message =
+    "the value overflows binary64 (its magnitude rounds to 2^1024 or more; the largest finite binary64 value is "
+    "about 1.7976931348623157e308)";
+
+// The binary64 reading of the magnitude `rest` (no sign, not NaN/inf, not
+// empty); see the file comment.
+NumberParse parse_binary64(std::string_view rest, bool neg) {
+    NumberParse r;
+    const bool hex = rest.size() >= 2 && rest[0] == '0' && (rest[1] == 'x' || rest[1] == 'X');
+    if (!hex && rest.find('/') == std::string_view::npos && (is_digit(rest[0]) || rest[0] == '.')) {
+        double d = 0.0;
+        const auto res = fast_float::from_chars(rest.data(), rest.data() + rest.size(), d);
+        if (res.ec == std::errc() && res.ptr == rest.data() + rest.size()) {
+            if (std::isinf(d)) {
+                r.error = overflow_message;
+                return r;
+            }
+            r.value = Number((neg ? -d : d) + 0.0);  // -0 is +0
+            r.ok = true;
+            return r;
+        }
+        // Not the whole field: the exact parser names the syntax error.
+    }
+    double fast = 0.0;
+    if (rest.size() <= 64 && fast_double(rest, fast)) {
+        r.value = Number(neg ? -fast : fast);
+        r.ok = true;
+        return r;
+    }
+    Parser p{rest, 0, {}, true};
+    mpq_class value;
+    if (!p.magnitude(value)) {
+        r.error = p.error;
+        return r;
+    }
+    bool exact = false, overflow = false;
+    const double d = nearest_double(value, exact, overflow);
+    if (overflow) {
+        r.error = overflow_message;
+        return r;
+    }
+    r.value = Number((neg ? -d : d) + 0.0);
+    r.ok = true;
+    return r;
+}
+
 }  // namespace
 
-NumberParse parse_number(std::string_view text) {
+NumberParse parse_number(std::string_view text) { return parse_number(text, NumberMode::exact); }
+
+NumberParse parse_number(std::string_view text, NumberMode mode) {
     NumberParse r;
     if (text.empty()) {
         r.error = "empty field";
@@ -354,6 +438,7 @@ NumberParse parse_number(std::string_view text) {
         r.error = "a sign without a number";
         return r;
     }
+    if (mode == NumberMode::binary64) return parse_binary64(rest, neg);
     double fast = 0.0;
     if (rest.size() <= 64 && fast_double(rest, fast)) {
         r.value = Number(neg ? -fast : fast);
@@ -374,8 +459,8 @@ NumberParse parse_number(std::string_view text) {
                   std::to_string(max_number_bits) + ")";
         return r;
     }
-    bool exact = false;
-    double d = nearest_double(value, exact);
+    bool exact = false, overflow = false;
+    double d = nearest_double(value, exact, overflow);
     r.value = Number::from_canonical_rational(value.get_str(10), d, exact);
     r.ok = true;
     return r;

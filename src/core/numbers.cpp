@@ -5,7 +5,12 @@
 // rational it denotes, in lowest terms) or canonical "p/q" text kept by the
 // parser (docs/numeric.md).  Names are the documented ones
 // (docs/classification.md); parsing a name is exact and case-sensitive.
+// Input checks name the field (input_field_names): require_finite throws
+// std::invalid_argument for the first NaN or infinite input.
+#include <cmath>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "alhazen/alhazen.hpp"
@@ -35,6 +40,40 @@ bool is_double_query(const Query& q) noexcept {
         for (const auto& v : *p)
             if (!v.is_double()) return false;
     return q.radius.is_double();
+}
+
+namespace {
+
+// The ten inputs in input_field_names order.
+std::array<const Number*, 10> inputs(const Query& q) noexcept {
+    return {&q.s[0], &q.s[1], &q.s[2], &q.l[0], &q.l[1], &q.l[2], &q.center[0], &q.center[1], &q.center[2], &q.radius};
+}
+
+[[noreturn]] void throw_nonfinite(std::size_t field, double v) {
+    const char* what = std::isnan(v) ? "NaN" : (v > 0 ? "+infinity" : "-infinity");
+    throw std::invalid_argument(std::string("input ") + input_field_names[field] + " is " + what +
+                                " (every input must be finite)");
+}
+
+}  // namespace
+
+const char* non_double_field(const Query& q) noexcept {
+    const auto in = inputs(q);
+    for (std::size_t i = 0; i < in.size(); ++i)
+        if (!in[i]->is_double()) return input_field_names[i];
+    return nullptr;
+}
+
+void require_finite(const Query& q) {
+    const auto in = inputs(q);
+    for (std::size_t i = 0; i < in.size(); ++i)
+        if (!in[i]->is_finite()) throw_nonfinite(i, in[i]->as_double());
+}
+
+void require_finite(const DoubleQuery& q) {
+    const double v[10] = {q.s[0], q.s[1], q.s[2], q.l[0], q.l[1], q.l[2], q.center[0], q.center[1], q.center[2], q.radius};
+    for (std::size_t i = 0; i < 10; ++i)
+        if (!std::isfinite(v[i])) throw_nonfinite(i, v[i]);
 }
 
 Query to_query(const DoubleQuery& q) {

@@ -22,6 +22,12 @@ char* put(char* p, const char* s) noexcept {
 
 char* put_uint(char* p, std::uint64_t v) noexcept { return std::to_chars(p, p + 24, v).ptr; }
 
+// Writes the text of a non-finite value (biased exponent 0x7FF) of bits `bits`.
+char* write_nonfinite(char* p, std::uint64_t bits) noexcept {
+    if ((bits & ((std::uint64_t{1} << 52) - 1)) != 0) return put(p, "NaN");
+    return put(p, (bits >> 63) ? "-Infinity" : "Infinity");
+}
+
 // Appends a text that needs no escaping, quoted; false when it needs escaping.
 bool quoted(std::string& out, std::string_view s) {
     if (!json_plain(s)) return false;
@@ -60,8 +66,9 @@ char* dec3(char* p, const std::array<double, 3>& v) {
 char* write_hex_double(char* p, double d) noexcept {
     std::uint64_t bits;
     std::memcpy(&bits, &d, sizeof bits);
-    if (bits >> 63) *p++ = '-';
     const int e = static_cast<int>((bits >> 52) & 0x7FF);
+    if (e == 0x7FF) return write_nonfinite(p, bits);
+    if (bits >> 63) *p++ = '-';
     std::uint64_t f = bits & ((std::uint64_t{1} << 52) - 1);
     *p++ = '0';
     *p++ = 'x';
@@ -79,7 +86,12 @@ char* write_hex_double(char* p, double d) noexcept {
     return put_uint(p, static_cast<std::uint64_t>(x < 0 ? -x : x));
 }
 
-char* write_shortest_decimal(char* p, double d) noexcept { return std::to_chars(p, p + 32, d).ptr; }
+char* write_shortest_decimal(char* p, double d) noexcept {
+    std::uint64_t bits;
+    std::memcpy(&bits, &d, sizeof bits);
+    if (((bits >> 52) & 0x7FF) == 0x7FF) return write_nonfinite(p, bits);
+    return std::to_chars(p, p + 32, d).ptr;
+}
 
 bool json_plain(std::string_view s) noexcept {
     for (char c : s) {

@@ -5,7 +5,9 @@
 // it); cells are empty where the JSON field would be absent (status not
 // reflects, no enclosure on the fast path, no algebraic description); the
 // last column, "message", is non-empty only on error rows.  Cells are
-// quoted per RFC 4180 when they contain a comma, a quote, CR or LF.
+// quoted per RFC 4180 when they contain a comma, a quote, CR or LF.  A
+// coordinate of N that rounds to an infinity is the cell "Infinity" or
+// "-Infinity" in n_* and n_decimal_* (hex_double, shortest_decimal).
 #include "formats/records.hpp"
 
 namespace alhazen::formats {

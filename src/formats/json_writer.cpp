@@ -8,8 +8,15 @@
 // "n_decimal", "enclosure", "exact", "algebraic"; -0.0 is written "-0x0p+0"
 // and "-0" (it can only arise as the correct rounding of a tiny negative
 // value); bytes that are not valid UTF-8 in a message are replaced by
-// U+FFFD so every line is valid JSON.
+// U+FFFD so every line is valid JSON.  A coordinate of N beyond the binary64
+// range rounds to an infinity: it is written "Infinity" / "-Infinity" in
+// both "n" and "n_decimal" (a string like every number here; Python's
+// float() and float.fromhex(), strtod, std::from_chars, JavaScript's
+// Number(), Java's Double.parseDouble and pandas all read it as +-inf;
+// docs/cli.md, "Infinities"), never "0x1p+1024" or "inf"; the enclosure
+// keeps its finite exact endpoints.  NaN (never an output) is "NaN".
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <system_error>
@@ -19,6 +26,8 @@
 namespace alhazen::formats {
 
 std::string hex_double(double d) {
+    if (std::isinf(d)) return d > 0 ? "Infinity" : "-Infinity";
+    if (std::isnan(d)) return "NaN";
     char buf[64];
     int n = std::snprintf(buf, sizeof buf, "%a", d);
     if (n <= 0 || static_cast<std::size_t>(n) >= sizeof buf) throw std::runtime_error("hex_double: snprintf failed");
@@ -26,6 +35,8 @@ std::string hex_double(double d) {
 }
 
 std::string shortest_decimal(double d) {
+    if (std::isinf(d)) return d > 0 ? "Infinity" : "-Infinity";
+    if (std::isnan(d)) return "NaN";
     char buf[64];
     auto res = std::to_chars(buf, buf + sizeof buf, d);
     if (res.ec != std::errc()) throw std::runtime_error("shortest_decimal: to_chars failed");

@@ -13,8 +13,12 @@
 //     blanks, is skipped; a NUL byte anywhere on a line makes the line an
 //     error record (NUL is never a valid character of a text record);
 //   - the byte-order mark EF BB BF is skipped at the very start of input;
-//   - a final line without '\n' is still a line.
-// Line numbers count every physical line, skipped ones included.
+//   - a final line without '\n' is still a line;
+//   - a CSV header (is_header_fields) on the first line that is neither
+//     blank nor a comment is skipped; one after a record, or a second one,
+//     is an error record saying so.
+// Line numbers count every physical line, skipped ones included.  Numbers
+// are parsed in the reader's NumberMode (parse_number(text, mode)).
 #include <exception>
 #include <istream>
 #include <sstream>
@@ -25,7 +29,24 @@ namespace alhazen::formats {
 
 namespace {
 
-const char* const field_names[max_fields] = {"sx", "sy", "sz", "lx", "ly", "lz", "cx", "cy", "cz", "r"};
+const auto& field_names = input_field_names;
+
+char lower(char c) noexcept { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }
+
+// True when `f` spells input `i`: "sx", "s_x", "s.x" (any case), or for r
+// "r" / "radius"; optionally in double quotes.
+bool header_name(std::string_view f, std::size_t i) noexcept {
+    if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = f.substr(1, f.size() - 2);
+    std::string g;
+    for (char c : f) {
+        if (g.size() > 8) return false;
+        g.push_back(lower(c));
+    }
+    if (i == 9) return g == "r" || g == "radius";
+    const char p = field_names[i][0], a = field_names[i][1];
+    if (g.size() == 2) return g[0] == p && g[1] == a;
+    return g.size() == 3 && g[0] == p && (g[1] == '_' || g[1] == '.') && g[2] == a;
+}
 
 // Returns `f` for quoting in a message: at most 40 bytes, non-printable
 // bytes as \xNN.
@@ -48,8 +69,20 @@ std::string quoted_field(const std::string& f) {
     return out;
 }
 
+}  // namespace
+
+bool is_header_fields(const std::vector<std::string>& fields, std::size_t count) noexcept {
+    if ((count != 6 && count != 10) || fields.size() < count) return false;
+    for (std::size_t i = 0; i < count; ++i)
+        if (!header_name(fields[i], i)) return false;
+    return true;
+}
+
+namespace {
+
 // Builds the record from the kept fields and the total field count.
-void make_record(const std::vector<std::string>& fields, std::size_t count, std::uint64_t line, Record& rec) {
+void make_record(const std::vector<std::string>& fields, std::size_t count, std::uint64_t line, NumberMode mode,
+                 Record& rec) {
     rec.line = line;
     rec.ok = false;
     rec.error.clear();
@@ -60,7 +93,7 @@ void make_record(const std::vector<std::string>& fields, std::size_t count, std:
     }
     Number v[max_fields];
     for (std::size_t i = 0; i < count; ++i) {
-        NumberParse p = parse_number(fields[i]);
+        NumberParse p = parse_number(fields[i], mode);
         if (!p.ok) {
             rec.error = where() + "field " + std::to_string(i + 1) + " (" + field_names[i] + ") " +
                         quoted_field(fields[i]) + ": " + p.error;
@@ -144,7 +177,10 @@ struct LineState {
         if (count <= max_fields && fields[count - 1].size() <= max_number_chars) fields[count - 1].push_back(c);
     }
     // Ends the line; returns true and fills `out` when it holds a record.
-    bool finish(std::uint64_t line, Record& out) {
+    // A header line is skipped when `header_allowed` (and then `header` is
+    // set), else it is an error record.
+    bool finish(std::uint64_t line, Record& out, NumberMode mode, bool header_allowed, bool& header) {
+        header = false;
         if (nul_column) {
             out.line = line;
             out.ok = false;
@@ -153,16 +189,27 @@ struct LineState {
         }
         if (comment || !nonblank) return false;
         if (comma_pending) new_field();  // trailing comma: an empty last field
-        make_record(fields, count, line, out);
+        if (is_header_fields(fields, count)) {
+            if (header_allowed) {
+                header = true;
+                return false;
+            }
+            out.line = line;
+            out.ok = false;
+            out.error = "line " + std::to_string(line) +
+                        ": a CSV header line (sx,sy,sz,...) is accepted only as the first line, before any record";
+            return true;
+        }
+        make_record(fields, count, line, mode, out);
         return true;
     }
 };
 
 }  // namespace
 
-Record record_from_fields(const std::vector<std::string>& fields, std::uint64_t line) {
+Record record_from_fields(const std::vector<std::string>& fields, std::uint64_t line, NumberMode mode) {
     Record rec;
-    make_record(fields, fields.size(), line, rec);
+    make_record(fields, fields.size(), line, mode, rec);
     return rec;
 }
 
@@ -205,15 +252,18 @@ bool RecordReader::next_unchecked(Record& out) {
             if (traits::eq_int_type(c, traits::eof())) {
                 if (!st.started) return false;
                 ++line_;
-                bool got = st.finish(line_, out);
+                bool header = false;
+                bool got = st.finish(line_, out, mode_, header_allowed_, header);
+                if (got || header) header_allowed_ = false;
                 st.reset();
-                if (got) return true;
-                return false;
+                return got;
             }
         }
         if (c == '\n') {
             ++line_;
-            bool got = st.finish(line_, out);
+            bool header = false;
+            bool got = st.finish(line_, out, mode_, header_allowed_, header);
+            if (got || header) header_allowed_ = false;
             st.reset();
             if (got) return true;
             continue;
@@ -232,9 +282,10 @@ bool RecordReader::input_ready() const {
     }
 }
 
-std::vector<Record> read_all_records(std::string_view text) {
+std::vector<Record> read_all_records(std::string_view text, NumberMode mode) {
     std::istringstream in{std::string(text)};
     RecordReader reader(in);
+    reader.set_number_mode(mode);
     std::vector<Record> out;
     Record rec;
     while (reader.next(rec)) out.push_back(rec);

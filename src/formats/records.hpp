@@ -5,7 +5,11 @@
 // Fields are separated by a run of spaces/tabs that contains at most one
 // comma (so "1, 2" and "1 2" and "1,2" are the same; "1,,2" has an empty
 // field).  A line whose first non-blank character is '#' and a blank line
-// are skipped (but counted for line numbers).  CRLF line ends are accepted
+// are skipped (but counted for line numbers), and so is a CSV header line
+// (`sx,sy,sz,lx,ly,lz[,cx,cy,cz,r]`, spellings in is_header_fields) when it
+// comes before the first record; a header after a record is an error
+// record.  Numbers are read in the reader's NumberMode (exact by default,
+// set_number_mode).  CRLF line ends are accepted
 // (CR counts as a blank); a UTF-8 byte-order mark at the very start of the
 // input is skipped; a NUL byte makes its line an error record.  Lines may
 // have any length: the reader streams character by character and stores at
@@ -47,15 +51,27 @@ struct Record {
 };
 
 /// Returns the record of the fields `fields` found on line `line`: a Query
-/// when there are 6 or 10 fields and each parses exactly (parse_number), or
-/// else an error naming the line, the field (1-based) and the reason.
-Record record_from_fields(const std::vector<std::string>& fields, std::uint64_t line);
+/// when there are 6 or 10 fields and each parses in `mode`
+/// (parse_number(text, mode)), or else an error naming the line, the field
+/// (1-based and by name) and the reason.
+Record record_from_fields(const std::vector<std::string>& fields, std::uint64_t line,
+                          NumberMode mode = NumberMode::exact);
+
+/// Returns true when the first `count` entries of `fields` are a CSV header:
+/// 6 or 10 names, in order, each matching its input (sx sy sz lx ly lz cx cy
+/// cz r) case-insensitively in one of the spellings "sx", "s_x", "s.x"
+/// (for r: "r" or "radius"), optionally within double quotes.
+bool is_header_fields(const std::vector<std::string>& fields, std::size_t count) noexcept;
 
 /// Streams records from `in`, skipping blank and comment lines; memory use
 /// is bounded independently of line length and input size.
 class RecordReader {
 public:
     explicit RecordReader(std::istream& in) : in_(in) {}
+
+    /// Reads every later number in `mode` (NumberMode::exact until called).
+    void set_number_mode(NumberMode mode) noexcept { mode_ = mode; }
+    NumberMode number_mode() const noexcept { return mode_; }
 
     /// Reads the next record into `out` and returns true, or returns false at
     /// the end of the input or on a read error (then failed() is true).
@@ -79,21 +95,25 @@ private:
     std::istream& in_;
     std::uint64_t line_ = 0;
     bool at_start_ = true;
+    bool header_allowed_ = true;  // no record (and no header) read yet
+    NumberMode mode_ = NumberMode::exact;
     std::string read_error_;
     std::vector<std::string> fields_;  // reused field buffers (max_fields)
 };
 
-/// Returns every record of `text` (the same rules as RecordReader); handy for
-/// built-in inputs and tests.
-std::vector<Record> read_all_records(std::string_view text);
+/// Returns every record of `text` (the same rules as RecordReader, numbers
+/// read in `mode`); handy for built-in inputs and tests.
+std::vector<Record> read_all_records(std::string_view text, NumberMode mode = NumberMode::exact);
 
 // ------------------------------------------------------------- formatting
 
 /// Returns `d` in the C99 "%a" form, e.g. "0x1.6a09e667f3bcdp-1", "0x0p+0",
-/// "-0x1p-1074" (glibc's form: subnormals as "0x0.xxxp-1022"); exact.
+/// "-0x1p-1074" (glibc's form: subnormals as "0x0.xxxp-1022"); exact.  An
+/// infinity is "Infinity" / "-Infinity" (docs/cli.md, "Infinities"), NaN "NaN".
 std::string hex_double(double d);
 
-/// Returns the shortest decimal that reads back as `d` (std::to_chars).
+/// Returns the shortest decimal that reads back as `d` (std::to_chars); an
+/// infinity is "Infinity" / "-Infinity", NaN "NaN".
 std::string shortest_decimal(double d);
 
 /// Returns `s` as a JSON string literal (quotes and escapes; bytes that are

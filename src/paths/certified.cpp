@@ -1,6 +1,8 @@
 // alhazen paths — the certified path (docs/paths.md, "Certified path").
 //
 // Returns exactly what solve_exact returns.  Flow:
+//   - a NaN or infinite input: std::invalid_argument naming the field
+//     (require_finite), the same as the fast and exact paths;
 //   - bits outside [1, max_bits], or want_algebraic: the exact path (the
 //     former throws there; the latter needs the exact description);
 //   - a non-binary64 input: the exact path (counted in non_double_inputs);
@@ -191,6 +193,7 @@ Result solve_certified_generic(const Query& query, const SolveOptions& opt, Cert
 }
 
 Result solve_certified_with(const Query& query, const SolveOptions& opt, CertifiedStats* stats, bool allow_fma) {
+    require_finite(query);  // NaN / infinity: std::invalid_argument naming the field, as on every path
     if (stats) ++stats->queries;
     if (opt.bits < 1 || opt.bits > max_bits) return solve_exact(query, opt);  // throws the exact path's error
     if (!is_double_query(query)) {

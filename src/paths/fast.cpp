@@ -18,6 +18,10 @@
 // within 6 steps or lands on a root that fails the selection conditions (ill-conditioned
 // near-double roots, e.g. S within a few ulps of the sphere with L near its
 // tangent plane), are answered by the exact path, rounded.
+// Failures are exceptions, never answers: a NaN or infinite input throws
+// std::invalid_argument naming the field (require_finite, as on the other
+// paths), and an exception of the exact fallback (std::bad_alloc, a resource
+// limit) propagates to the caller; no N is ever made up.
 #include <gmpxx.h>
 
 #include <cmath>
@@ -68,39 +72,29 @@ bool selection_holds(const FilterValues& fv, double r, double x, double y) noexc
     return x > 0.0 && y >= 0.0 && ns >= -0x1p-30 * scale && nl >= -0x1p-30 * scale;
 }
 
-// Rounds the exact path's N (fallback for unscalable inputs and for inputs
-// where the double method cannot confirm convergence: near-double roots).
-bool exact_fallback(const DoubleQuery& q, std::array<double, 3>& n) noexcept {
-    try {
-        SolveOptions opt;
-        opt.want_enclosure = false;
-        const Result r = solve_exact(to_query(q), opt);
-        n = r.n;
-        return true;
-    } catch (...) {
-        return false;
-    }
+// Sets n to the exact path's N, rounded (fallback for unscalable inputs and
+// for inputs where the double method cannot confirm convergence:
+// near-double roots).  Throws what solve_exact throws.
+void exact_fallback(const DoubleQuery& q, std::array<double, 3>& n) {
+    SolveOptions opt;
+    opt.want_enclosure = false;
+    n = solve_exact(to_query(q), opt).n;
 }
 
-// The tangency point T = L + t (S - L), t = (K - B)/(A - 2B + K), rounded
-// exactly (it is rational).
-bool grazing_point(const DoubleQuery& q, std::array<double, 3>& n) noexcept {
-    try {
-        mpq_class s[3], l[3], A = 0, B = 0, K = 0;
-        for (int i = 0; i < 3; ++i) {
-            s[i] = mpq_class(q.s[i]) - mpq_class(q.center[i]);
-            l[i] = mpq_class(q.l[i]) - mpq_class(q.center[i]);
-            A += s[i] * s[i];
-            B += s[i] * l[i];
-            K += l[i] * l[i];
-        }
-        const mpq_class t = (K - B) / (A - 2 * B + K);
-        for (int i = 0; i < 3; ++i)
-            n[i] = core::round_rational(mpq_class(q.l[i]) + t * (mpq_class(q.s[i]) - mpq_class(q.l[i])));
-        return true;
-    } catch (...) {
-        return false;
+// Sets n to the tangency point T = L + t (S - L), t = (K - B)/(A - 2B + K),
+// rounded exactly (it is rational).  Throws only std::bad_alloc.
+void grazing_point(const DoubleQuery& q, std::array<double, 3>& n) {
+    mpq_class s[3], l[3], A = 0, B = 0, K = 0;
+    for (int i = 0; i < 3; ++i) {
+        s[i] = mpq_class(q.s[i]) - mpq_class(q.center[i]);
+        l[i] = mpq_class(q.l[i]) - mpq_class(q.center[i]);
+        A += s[i] * s[i];
+        B += s[i] * l[i];
+        K += l[i] * l[i];
     }
+    const mpq_class t = (K - B) / (A - 2 * B + K);
+    for (int i = 0; i < 3; ++i)
+        n[i] = core::round_rational(mpq_class(q.l[i]) + t * (mpq_class(q.s[i]) - mpq_class(q.l[i])));
 }
 
 template <bool F>
@@ -118,7 +112,7 @@ ALHAZEN_INLINE FastResult fast_kernel(const DoubleQuery& q) {
         return out;
     }
     if (!fv.ok) {
-        if (!exact_fallback(q, out.n)) out.n = q.center;
+        exact_fallback(q, out.n);
         return out;
     }
     const ExactDiffs e = exact_diffs(q, 1.0 / fv.up);
@@ -129,16 +123,18 @@ ALHAZEN_INLINE FastResult fast_kernel(const DoubleQuery& q) {
         for (int i = 0; i < 3; ++i)
             out.n[i] = dd_round(dd_add_d<F>(dd_scale(dd_mul<F>(e.l[i], ratio), fv.up), q.center[i]));
     } else if (fl.has(Flag::grazing)) {
-        if (!grazing_point(q, out.n) && !exact_fallback(q, out.n)) out.n = q.center;
+        grazing_point(q, out.n);
     } else {
         PlaneApprox pa = plane_solve<F>(fv);
         if (!pa.ok) parallel_start(fv, pa.x, pa.y);
         const Refined rf = refine_xy<F>(e, fv, pa.x, pa.y, pa.ok ? 6 : 10, 0x1p-20);
         for (int i = 0; i < 3; ++i) out.n[i] = dd_round(dd_add_d<F>(dd_scale(rf.n[i], fv.up), q.center[i]));
         const bool good = finite3(out.n) && rf.converged && selection_holds(fv, e.r, rf.x.h, rf.y.h);
-        if (!good && !exact_fallback(q, out.n)) out.n = q.center;
+        if (!good) exact_fallback(q, out.n);
     }
-    if (!finite3(out.n) && !exact_fallback(q, out.n)) out.n = q.center;
+    // A finite N can round to an infinity only through the exact path (|N_i|
+    // beyond DBL_MAX), which then is the correct rounding.
+    if (!finite3(out.n)) exact_fallback(q, out.n);
     return out;
 }
 
@@ -164,25 +160,19 @@ FastResult fast_dispatch(const DoubleQuery& q) {
 }  // namespace
 
 /// Returns the generic (no-FMA) instantiation's answer; used by tests to
-/// check that both instantiations meet the error bound.
+/// check that both instantiations meet the error bound.  It is noexcept
+/// (paths_internal.hpp): an exception (non-finite input, exhausted memory)
+/// terminates the test instead of yielding a made-up answer.
 FastResult solve_fast_generic(const DoubleQuery& q) noexcept {
-    try {
-        return fast_generic(q);
-    } catch (...) {
-        return FastResult{};
-    }
+    require_finite(q);
+    return fast_generic(q);
 }
 
 }  // namespace paths
 
-FastResult solve_fast(const DoubleQuery& q) noexcept {
-    try {
-        return paths::fast_dispatch(q);
-    } catch (...) {
-        // Only a non-finite input makes the exact classifier throw: report it
-        // as invalid (no N), never a crash.
-        return FastResult{};
-    }
+FastResult solve_fast(const DoubleQuery& q) {
+    require_finite(q);
+    return paths::fast_dispatch(q);
 }
 
 }  // namespace alhazen

@@ -1,28 +1,31 @@
 // Certified dataset generation (generate.hpp; docs/datasets.md, "generate").
 //
 // Pipeline: the shard's records are cut into batches of batch_records; the
-// batch is cut into chunks of chunk_records claimed by worker threads from
-// an atomic counter.  A worker solves its chunk's queries (record G is a pure
-// function of (seed, family, G mod count), so workers share nothing but the
-// counter) and formats them into the chunk's own text buffer.  The main
-// thread writes batch b (chunks in order) and folds its bytes into the
-// FNV-1a checksum while the workers compute batch b+1; at most two batches of
-// text exist at any time, so memory does not grow with the record count.
-// The output bytes depend only on the options, never on the thread count.
+// batch is cut into chunks of at most 256 records (fewer when the batch is
+// small, so that a batch of k >= T records keeps T threads busy) that the
+// program's worker pool (core/parallel.hpp) hands out dynamically.  A worker
+// solves its chunk's queries (record G is a pure function of (seed, family,
+// G mod count), so workers share nothing but the pool's counter) and formats
+// them into the chunk's own text buffer.  A helper thread of the pool writes
+// batch b (chunks in order) and folds its bytes into the FNV-1a checksum
+// while the workers compute batch b+1; at most two batches of text exist at
+// any time, so memory does not grow with the record count.  The output
+// bytes depend only on the options, never on the thread count, the chunk
+// size or a thread that could not start (fewer workers, docs/threads.md).
+// Each worker's counters live on cache lines of their own.
 // Degenerate cases: an empty family list means all families; count 0 or a
 // shard beyond the records yields an empty part; a solver exception becomes an
-// error record naming the reason; a write error stops the run
-// (write_failed).
+// error record naming the reason ("memory exhausted" for std::bad_alloc); a
+// write error stops the run (write_failed).
 #include "datasets/generate.hpp"
 
 #include <time.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <stdexcept>
-#include <thread>
 
+#include "core/parallel.hpp"
 #include "datasets/dataset_record.hpp"
 #include "datasets/fast_format.hpp"
 
@@ -30,7 +33,7 @@ namespace alhazen::datasets {
 
 namespace {
 
-constexpr std::size_t chunk_records = 256;
+constexpr std::size_t max_chunk_records = 256;
 
 using Clock = std::chrono::steady_clock;
 
@@ -46,9 +49,16 @@ double thread_cpu_seconds() {
     return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-struct WorkerTotals {
+// One family's counters of one worker, alone on its cache line(s): the
+// counters are written on every record, and counters of two workers on one
+// line would bounce it between the cores.
+struct alignas(64) PaddedCounts {
+    FamilyCounts c;
+};
+
+struct alignas(64) WorkerTotals {
     CertifiedStats stats;
-    std::vector<FamilyCounts> counts;  // indexed like the chosen families
+    std::vector<PaddedCounts> counts;  // indexed like the chosen families
     std::uint64_t errors = 0;
     double solve_s = 0, format_s = 0;
 };
@@ -64,70 +74,61 @@ public:
 
     // Fills b.chunks for the records [b.first, b.end) on `threads` workers.
     void compute(Batch& b, unsigned threads, std::vector<WorkerTotals>& totals) {
-        std::size_t n = static_cast<std::size_t>(b.end - b.first);
-        std::size_t nchunks = (n + chunk_records - 1) / chunk_records;
-        b.chunks.resize(nchunks);
-        std::atomic<std::size_t> next{0};
-        auto work = [&](unsigned w) {
+        const std::size_t n = static_cast<std::size_t>(b.end - b.first);
+        const std::size_t per = std::max<std::size_t>(
+            1, std::min<std::size_t>(max_chunk_records, n / (8 * static_cast<std::size_t>(threads))));
+        const std::size_t nchunks = (n + per - 1) / per;
+        b.chunks.assign(nchunks, std::string());
+        parallel::parallel_for(nchunks, threads, [&](std::size_t c, unsigned w) {
             WorkerTotals& t = totals[w];
-            std::vector<Result> results;
-            std::vector<DoubleQuery> queries;
-            std::vector<std::string> errors;
-            for (;;) {
-                std::size_t c = next.fetch_add(1, std::memory_order_relaxed);
-                if (c >= nchunks) return;
-                std::uint64_t g0 = b.first + c * chunk_records;
-                std::uint64_t g1 = std::min<std::uint64_t>(b.end, g0 + chunk_records);
-                double t0 = thread_cpu_seconds();
-                std::size_t m = static_cast<std::size_t>(g1 - g0);
-                queries.resize(m);
-                results.assign(m, Result{});
-                errors.assign(m, std::string());
-                for (std::size_t k = 0; k < m; ++k) {
-                    std::uint64_t g = g0 + k;
-                    queries[k] = make_case(fams_[static_cast<std::size_t>(g / opt_.count)], opt_.seed, g % opt_.count);
-                    try {
-                        results[k] = solve(to_query(queries[k]), opt_.path, opt_.solve, &t.stats);
-                    } catch (const std::exception& e) {
-                        errors[k] = std::string("record ") + std::to_string(g) + ": solver failed: " + e.what();
-                    }
+            std::uint64_t g0 = b.first + c * per;
+            std::uint64_t g1 = std::min<std::uint64_t>(b.end, g0 + per);
+            double t0 = thread_cpu_seconds();
+            std::size_t m = static_cast<std::size_t>(g1 - g0);
+            std::vector<DoubleQuery> queries(m);
+            std::vector<Result> results(m);
+            std::vector<std::string> errors(m);
+            for (std::size_t k = 0; k < m; ++k) {
+                std::uint64_t g = g0 + k;
+                queries[k] = make_case(fams_[static_cast<std::size_t>(g / opt_.count)], opt_.seed, g % opt_.count);
+                try {
+                    results[k] = solve(to_query(queries[k]), opt_.path, opt_.solve, &t.stats);
+                } catch (...) {
+                    errors[k] = std::string("record ") + std::to_string(g) + ": solver failed: " +
+                                parallel::failure_reason();
                 }
-                double t1 = thread_cpu_seconds();
-                std::string& text = b.chunks[c];
-                text.clear();
-                for (std::size_t k = 0; k < m; ++k) {
-                    std::uint64_t g = g0 + k;
-                    std::size_t fi = static_cast<std::size_t>(g / opt_.count);
-                    RecordKey key{g, fams_[fi], g % opt_.count};
-                    FamilyCounts& fc = t.counts[fi];
-                    if (!errors[k].empty()) {
-                        ++fc.errors;
-                        ++t.errors;
-                        if (opt_.format == DataFormat::csv)
-                            append_error_record_csv(text, key, queries[k], errors[k]);
-                        else
-                            append_error_record_jsonl(text, key, queries[k], errors[k]);
-                        continue;
-                    }
-                    switch (results[k].classification.status) {
-                        case Status::reflects: ++fc.reflects; break;
-                        case Status::shadowed: ++fc.shadowed; break;
-                        case Status::invalid: ++fc.invalid; break;
-                    }
-                    if (opt_.format == DataFormat::csv)
-                        append_record_csv(text, key, queries[k], results[k]);
-                    else
-                        append_record_jsonl_fast(text, key, queries[k], results[k]);
-                }
-                double t2 = thread_cpu_seconds();
-                t.solve_s += t1 - t0;
-                t.format_s += t2 - t1;
             }
-        };
-        std::vector<std::thread> pool;
-        for (unsigned w = 1; w < threads; ++w) pool.emplace_back(work, w);
-        work(0);
-        for (auto& th : pool) th.join();
+            double t1 = thread_cpu_seconds();
+            std::string text;  // the worker's own buffer, moved into the chunk's slot at the end
+            for (std::size_t k = 0; k < m; ++k) {
+                std::uint64_t g = g0 + k;
+                std::size_t fi = static_cast<std::size_t>(g / opt_.count);
+                RecordKey key{g, fams_[fi], g % opt_.count};
+                FamilyCounts& fc = t.counts[fi].c;
+                if (!errors[k].empty()) {
+                    ++fc.errors;
+                    ++t.errors;
+                    if (opt_.format == DataFormat::csv)
+                        append_error_record_csv(text, key, queries[k], errors[k]);
+                    else
+                        append_error_record_jsonl(text, key, queries[k], errors[k]);
+                    continue;
+                }
+                switch (results[k].classification.status) {
+                    case Status::reflects: ++fc.reflects; break;
+                    case Status::shadowed: ++fc.shadowed; break;
+                    case Status::invalid: ++fc.invalid; break;
+                }
+                if (opt_.format == DataFormat::csv)
+                    append_record_csv(text, key, queries[k], results[k]);
+                else
+                    append_record_jsonl_fast(text, key, queries[k], results[k]);
+            }
+            b.chunks[c] = std::move(text);
+            double t2 = thread_cpu_seconds();
+            t.solve_s += t1 - t0;
+            t.format_s += t2 - t1;
+        });
     }
 
 private:
@@ -161,12 +162,14 @@ GenerateSummary generate(const GenerateOptions& opt_in, std::FILE* out, const Pr
     if (opt.count > (UINT64_MAX / 64)) throw std::invalid_argument("count too large");
     if (opt.path == Path::fast) throw std::invalid_argument("datasets hold certified answers: path must be certified or exact");
     if (opt.batch_records == 0) opt.batch_records = 8192;
-    unsigned threads = opt.threads ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
 
     GenerateSummary s;
     auto start = Clock::now();
     s.total_records = opt.count * opt.families.size();
     shard_range(s.total_records, opt.shard_k, opt.shard_n, s.first, s.end);
+    // Workers per batch (a batch has at most batch_records records); the totals are per worker.
+    const unsigned threads =
+        parallel::resolve_threads(opt.threads, static_cast<std::size_t>(std::min<std::uint64_t>(opt.batch_records, s.end - s.first)));
     for (std::size_t i = 0; i < opt.families.size(); ++i) {
         FamilyCounts fc;
         fc.family = opt.families[i];
@@ -177,9 +180,10 @@ GenerateSummary generate(const GenerateOptions& opt_in, std::FILE* out, const Pr
         s.families.push_back(fc);
     }
     std::vector<WorkerTotals> totals(threads);
-    for (auto& t : totals) t.counts = s.families;  // copies the family ids; counters reset below
-    for (auto& t : totals)
-        for (auto& c : t.counts) c.reflects = c.shadowed = c.invalid = c.errors = 0;
+    for (auto& t : totals) {
+        t.counts.resize(s.families.size());
+        for (std::size_t i = 0; i < s.families.size(); ++i) t.counts[i].c.family = s.families[i].family;
+    }
 
     std::uint64_t h = fnv1a_init;
     auto write = [&](const std::string& text) {
@@ -217,9 +221,7 @@ GenerateSummary generate(const GenerateOptions& opt_in, std::FILE* out, const Pr
         if (have_prev) {
             // Write the previous batch while this one is computed.
             Batch& prev = batches[1 - cur];
-            std::thread writer([&] { flush(prev); });
-            producer.compute(b, threads, totals);
-            writer.join();
+            parallel::run_beside([&] { flush(prev); }, [&] { producer.compute(b, threads, totals); });
         } else {
             producer.compute(b, threads, totals);
         }
@@ -234,10 +236,10 @@ GenerateSummary generate(const GenerateOptions& opt_in, std::FILE* out, const Pr
         s.solve_seconds += t.solve_s;
         s.format_seconds += t.format_s;
         for (std::size_t i = 0; i < s.families.size(); ++i) {
-            s.families[i].reflects += t.counts[i].reflects;
-            s.families[i].shadowed += t.counts[i].shadowed;
-            s.families[i].invalid += t.counts[i].invalid;
-            s.families[i].errors += t.counts[i].errors;
+            s.families[i].reflects += t.counts[i].c.reflects;
+            s.families[i].shadowed += t.counts[i].c.shadowed;
+            s.families[i].invalid += t.counts[i].c.invalid;
+            s.families[i].errors += t.counts[i].c.errors;
         }
     }
     s.checksum = h;

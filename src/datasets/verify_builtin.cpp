@@ -4,12 +4,13 @@
 // seed's rule x > 0, y > 0; it answers "reflects" with its N, or "none"), and
 // the exact and certified paths
 // (which must reproduce the dataset exactly: a self-check).
-// Answers are computed on worker threads, each writing its own slots.
-#include <algorithm>
-#include <atomic>
-#include <thread>
-
+// Answers are computed on the program's worker pool (core/parallel.hpp), each
+// worker writing only its own slots, so the answers do not depend on the
+// thread count.  Degenerate cases: no records gives no answers; a record
+// whose implementation throws gets an "unparsable" answer naming the reason
+// ("implementation failed: memory exhausted", ...), the others are unaffected.
 #include "alhazen/alhazen.hpp"
+#include "core/parallel.hpp"
 #include "datasets/verify_io.hpp"
 #include "paths/paths_internal.hpp"
 
@@ -61,27 +62,15 @@ bool seed_method_available() noexcept { return true; }
 void builtin_answers(Builtin impl, const std::vector<DatasetRecord>& records, std::vector<Answer>& answers,
                      unsigned threads) {
     answers.assign(records.size(), Answer{});
-    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-    std::atomic<std::size_t> next{0};
-    auto work = [&] {
-        for (;;) {
-            std::size_t b = next.fetch_add(64);
-            if (b >= records.size()) return;
-            std::size_t e = std::min(records.size(), b + 64);
-            for (std::size_t i = b; i < e; ++i) {
-                try {
-                    answers[i] = answer_of(impl, records[i].query);
-                } catch (const std::exception& ex) {
-                    answers[i].kind = Answer::Kind::unparsable;
-                    answers[i].text = std::string("implementation failed: ") + ex.what();
-                }
-            }
-        }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
+    parallel::parallel_for(records.size(), parallel::resolve_threads(threads, records.size()),
+                           [&](std::size_t i, unsigned) {
+                               try {
+                                   answers[i] = answer_of(impl, records[i].query);
+                               } catch (...) {
+                                   answers[i].kind = Answer::Kind::unparsable;
+                                   answers[i].text = "implementation failed: " + parallel::failure_reason();
+                               }
+                           });
 }
 
 }  // namespace alhazen::datasets

@@ -1,6 +1,8 @@
-// Batches: input order, identical results for any thread count, and the same
-// documented exception for any thread count (a worker thread must never
-// terminate the process).
+// Batches: input order, identical results for any thread count, the same
+// documented exception for any thread count when the options are wrong (a
+// worker thread must never terminate the process), and per-record outcomes:
+// a record whose solve throws gets Result::error and every other record
+// keeps its answer (issue 14, item 3), for 1, 2 and 8 threads.
 #define BOOST_TEST_MODULE batch
 #include <boost/test/unit_test.hpp>
 
@@ -70,14 +72,75 @@ BOOST_AUTO_TEST_CASE(options_error_is_the_same_for_any_thread_count) {
         for (unsigned t : {1u, 2u, 8u}) BOOST_TEST(message_of(qs, p, bad, t) == expected);
 }
 
-BOOST_AUTO_TEST_CASE(record_error_is_the_same_for_any_thread_count) {
-    // The fast path takes binary64 inputs only: records 700 and 1200 are not.
-    auto qs = sample(1500);
+// The fast path given a non-binary64 input throws std::invalid_argument in
+// solve(); in a batch that is this record's outcome only.
+const char* const fast_path_error = "the fast path takes binary64 inputs only";
+
+Number non_double_tenth() {
     NumberParse tenth = parse_number("0.1");
     BOOST_REQUIRE(tenth.ok);
     BOOST_REQUIRE(!tenth.value.is_double());
-    qs[700].s[0] = tenth.value;
-    qs[1200].l[1] = tenth.value;
-    for (unsigned t : {1u, 2u, 8u})
-        BOOST_TEST(message_of(qs, Path::fast, SolveOptions{}, t) == "the fast path takes binary64 inputs only");
+    return tenth.value;
+}
+
+bool same_answer(const Result& a, const Result& b) {
+    if (a.classification.status != b.classification.status ||
+        a.classification.flags.bits != b.classification.flags.bits)
+        return false;
+    for (int k = 0; k < 3; ++k)
+        if (!(a.n[k] == b.n[k]) && !(a.n[k] != a.n[k] && b.n[k] != b.n[k])) return false;
+    return true;
+}
+
+BOOST_AUTO_TEST_CASE(a_failing_record_keeps_the_others_answers) {
+    // Records 700 and 1200 are not binary64: the fast path refuses them.
+    auto qs = sample(1500);
+    qs[700].s[0] = non_double_tenth();
+    qs[1200].l[1] = non_double_tenth();
+    // The answer of each good record, one query at a time (not a batch).
+    std::vector<Result> alone(qs.size());
+    for (std::size_t i = 0; i < qs.size(); ++i)
+        if (i != 700 && i != 1200) alone[i] = solve(qs[i], Path::fast);
+    for (unsigned t : {1u, 2u, 8u}) {
+        std::vector<Result> r;
+        BOOST_REQUIRE_NO_THROW(r = solve_batch(qs, Path::fast, SolveOptions{}, t));
+        BOOST_REQUIRE_EQUAL(r.size(), qs.size());
+        BOOST_TEST(r[700].error == fast_path_error);
+        BOOST_TEST(r[1200].error == fast_path_error);
+        std::size_t bad = 0;
+        for (std::size_t i = 0; i < qs.size(); ++i)
+            if (i != 700 && i != 1200) bad += !r[i].error.empty() || !same_answer(r[i], alone[i]);
+        BOOST_TEST(bad == 0u, t << " threads: " << bad << " good records lost or changed");
+    }
+}
+
+BOOST_AUTO_TEST_CASE(a_failing_record_in_a_small_batch) {
+    // Four records, the second fails: with 1, 2 and 8 threads (8 is capped at
+    // the 4 records) the three others are answered, and the certified answer
+    // of record 0, (2,0,0)/(0,2,0), is N = (sqrt(1/2), sqrt(1/2), 0).
+    std::vector<Query> qs;
+    for (int i = 0; i < 4; ++i) {
+        DoubleQuery d;
+        d.s = {2.0, 0.0, 0.0};
+        d.l = {0.0, 2.0, 0.0};
+        if (i == 3) d.l = {0.0, 0.5, 0.0};  // L inside the sphere: invalid, an answer, not an error
+        qs.push_back(to_query(d));
+    }
+    qs[1].s[2] = non_double_tenth();
+    for (Path p : {Path::fast, Path::certified, Path::exact})
+        for (unsigned t : {1u, 2u, 8u}) {
+            std::vector<Result> r;
+            BOOST_REQUIRE_NO_THROW(r = solve_batch(qs, p, SolveOptions{}, t));
+            BOOST_REQUIRE_EQUAL(r.size(), 4u);
+            const bool fast = p == Path::fast;
+            BOOST_TEST(r[1].error == (fast ? fast_path_error : ""));
+            for (std::size_t i : {std::size_t(0), std::size_t(2), std::size_t(3)}) BOOST_TEST(r[i].error.empty());
+            for (std::size_t i : {std::size_t(0), std::size_t(2)}) {
+                BOOST_TEST((r[i].classification.status == Status::reflects));
+                BOOST_TEST(r[i].n[0] == 0x1.6a09e667f3bcdp-1);  // sqrt(1/2) rounded to nearest
+                BOOST_TEST(r[i].n[1] == 0x1.6a09e667f3bcdp-1);
+                BOOST_TEST(r[i].n[2] == 0.0);
+            }
+            BOOST_TEST((r[3].classification.status == Status::invalid));
+        }
 }

@@ -1,320 +1,365 @@
 // `alhazen verify`: compares an implementation's answers with a certified
 // dataset (docs/datasets.md, "verify").  The answers come from a results
 // file (--results), from a user's program run on the dataset's inputs
-// (--run: its stdin gets one input line per record, its stdout is read as a
-// results stream), or from a built-in implementation (--implementation).
-// Streams the dataset in batches; memory does not grow with its size.
-// Degenerate cases: a dataset line that is not a record is an input error
-// (exit 2, naming the line); dataset records without a certified answer are
-// skipped and counted; the user's program exiting non-zero is reported (its
-// answers are still checked; missing ones count as missing).
-#include <sys/wait.h>
-#include <unistd.h>
+// (--run: its stdin gets one input line per record through a pipe, its
+// stdout is read as a results stream through a pipe; no temporary files), or
+// from a built-in implementation (--implementation).  Streams the dataset in
+// batches; memory does not grow with its size (lines are bounded by
+// datasets::line_limit).
+// Verdict (docs/datasets.md, "Verdict and exit status"): FAIL (exit 1) for
+// every reason Verifier::failure_reasons() gives, including the --run
+// program's non-zero exit, signal or timeout; the summary (also under
+// --quiet) gives the counts and every reason.
+// Degenerate cases: a dataset that is a directory, a device or (with --run)
+// a FIFO, that has no records, or has a line that is not a record: input
+// error (exit 2, naming the line); dataset records without a certified
+// answer are skipped and counted; SIGINT/SIGTERM/SIGHUP during --run kill
+// the program's process group and exit 128+signal.
+#include <signal.h>
 
-#include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <fstream>
-#include <iterator>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "alhazen/types.hpp"
+#include "cli/app.hpp"
 #include "cli/command.hpp"
-#include "datasets/generate.hpp"
-#include "datasets/json_read.hpp"
+#include "datasets/manifest.hpp"
 #include "datasets/verify_io.hpp"
+#include "datasets/verify_run.hpp"
+#include "formats/output_file.hpp"
+#include "formats/records.hpp"
 
 namespace alhazen::cli {
 
 namespace {
 
-const char* const verify_help =
+constexpr double default_timeout = 600;  // seconds; docs/datasets.md
+
+const char* const verify_text =
     "Usage: alhazen verify DATASET (--results FILE | --run CMD | --implementation IMPL) [OPTIONS]\n"
+    "       alhazen verify --check-manifest FILE.manifest.json [DATA]\n"
     "\n"
     "Checks an implementation's answers against the certified dataset DATASET (written by\n"
     "'alhazen generate', JSON Lines or CSV; '-' is standard input except with --run).\n"
     "\n"
-    "Answers:\n"
-    "  --results FILE        one answer per line: '[INDEX] STATUS [NX NY NZ]' or JSONL\n"
-    "                        {\"index\":G,\"status\":..,\"n\":[..]}; STATUS is reflects,\n"
-    "                        shadowed, invalid or none; INDEX is the record's \"index\"\n"
-    "  --run CMD             run CMD (with /bin/sh) once; its stdin gets one line per record\n"
-    "                        'sx sy sz lx ly lz cx cy cz r', its stdout must give one answer\n"
-    "                        line per input line, in order\n"
-    "  --run-input F         decimal (default: shortest round-trip decimals) or hex (C99)\n"
-    "  --implementation I    fast (the library's double path), seed (the seed's method in\n"
-    "                        double), exact or certified (self-check)\n"
-    "Options:\n"
-    "  --max-ulps U          fail when an answer is more than U ulps off (default: no limit)\n"
-    "  --max-misclassified M fail when more than M answers are misclassified, missing or\n"
-    "                        unreadable (default: no limit)\n"
-    "  --worst K             keep the K worst cases per family (default 10)\n"
-    "  --report-json FILE    also write the report as JSON\n"
-    "  --threads N           threads for --implementation (0 = all cores)\n"
-    "  --quiet               print only the result line\n"
+    "Answers, one line per record: '[INDEX] STATUS [NX NY NZ]' or JSONL\n"
+    "{\"index\":G,\"status\":..,\"n\":[..]}; STATUS is reflects, shadowed, invalid or none;\n"
+    "INDEX is the record's \"index\" (then answers must ascend); without it the k-th answer\n"
+    "is the k-th record's.  Lines longer than 1 MiB are unparsable.\n"
+    "--run CMD runs CMD once with /bin/sh in its own process group; its stdin gets one line\n"
+    "per record 'sx sy sz lx ly lz cx cy cz r', its stdout must give one answer per line.\n"
     "\n"
-    "       alhazen verify --check-manifest FILE.manifest.json [DATA]\n"
-    "checks that DATA (default: the manifest's data_file, next to the manifest) has the\n"
-    "manifest's byte count, record count and FNV-1a 64 checksum.\n"
-    "Exit status: 0 all thresholds hold; 1 a threshold failed; 2 usage or input error.\n";
+    "With --check-manifest: checks that DATA (default: the manifest's data_file, next to\n"
+    "the manifest) has the manifest's byte count, record count and FNV-1a 64 checksum.\n";
 
-int usage(const std::string& msg) {
-    std::fprintf(stderr, "alhazen verify: %s (see 'alhazen verify --help')\n", msg.c_str());
-    return 2;
+const char* const verify_epilog =
+    "Verdict: FAIL when a record has no answer (unless --allow-missing), when an answer is\n"
+    "extra (matches no record), duplicated, out of order or unparsable, when the --run\n"
+    "program exits non-zero, is killed by a signal or exceeds --timeout, or when a\n"
+    "threshold fails.  The summary (also with --quiet) gives answered/missing/extra counts\n"
+    "and every reason.\n"
+    "Exit status: 0 PASS; 1 FAIL (or a write error); 2 usage or input error;\n"
+    "128+N interrupted by signal N (the --run program's process group is killed).\n";
+
+volatile std::sig_atomic_t g_stop = 0;
+volatile pid_t g_pgid = 0;
+
+extern "C" void on_stop_signal(int sig) {
+    g_stop = sig;
+    datasets::ProgramRun::kill_group_async_safe(g_pgid);
 }
 
-bool parse_u64(const std::string& t, std::uint64_t& out) {
-    if (t.empty() || t[0] == '-') return false;
-    char* end = nullptr;
-    errno = 0;
-    out = std::strtoull(t.c_str(), &end, 10);
-    return !errno && *end == '\0';
-}
-
-std::string temp_path(const char* tag) {
-    const char* dir = std::getenv("TMPDIR");
-    std::string p = std::string(dir && *dir ? dir : "/tmp") + "/alhazen-verify-" + tag + "-XXXXXX";
-    std::vector<char> buf(p.begin(), p.end());
-    buf.push_back('\0');
-    int fd = mkstemp(buf.data());
-    if (fd < 0) return "";
-    close(fd);
-    return buf.data();
-}
-
-std::string shell_quote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-struct TempFiles {
-    std::vector<std::string> paths;
-    ~TempFiles() {
-        for (const auto& p : paths) std::remove(p.c_str());
+// SIGINT, SIGTERM and SIGHUP handlers while the --run program runs (a signal
+// ignored at entry stays ignored); restored by the destructor.
+struct StopSignals {
+    static constexpr int signals[3] = {SIGINT, SIGTERM, SIGHUP};
+    struct sigaction old[3] {};
+    bool installed[3] = {false, false, false};
+    StopSignals() {
+        for (int i = 0; i < 3; ++i) {
+            struct sigaction cur {};
+            if (::sigaction(signals[i], nullptr, &cur) != 0 || cur.sa_handler == SIG_IGN) continue;
+            struct sigaction sa {};
+            sa.sa_handler = on_stop_signal;
+            sigemptyset(&sa.sa_mask);
+            installed[i] = ::sigaction(signals[i], &sa, &old[i]) == 0;
+        }
+    }
+    ~StopSignals() {
+        for (int i = 0; i < 3; ++i)
+            if (installed[i]) ::sigaction(signals[i], &old[i], nullptr);
     }
 };
 
+// A real option value >= 0 (finite).
+std::function<std::string(const std::string&)> real_option(const std::string& name, double& target) {
+    return [name, &target](const std::string& v) {
+        char* end = nullptr;
+        double x = std::strtod(v.c_str(), &end);
+        if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(x) || x < 0 || v[0] == '-' || v[0] == '+' ||
+            v[0] == ' ')
+            return name + " must be a non-negative number, got '" + v + "'";
+        target = x;
+        return std::string();
+    };
+}
+
 // `verify --check-manifest M [DATA]`: recomputes bytes, records (non-blank
 // lines, minus the CSV header of shard 1) and the FNV-1a 64 of DATA.
-int check_manifest(const std::string& manifest, std::string data) {
-    std::ifstream mf(manifest, std::ios::binary);
-    if (!mf) return usage("cannot open manifest '" + manifest + "'");
-    std::string text((std::istreambuf_iterator<char>(mf)), std::istreambuf_iterator<char>());
-    datasets::JsonValue m;
-    std::string err;
-    if (!datasets::parse_json(text, m, err) || !m.is_object()) return usage("manifest '" + manifest + "': " + err);
-    const datasets::JsonValue *bytes = m.find("bytes"), *records = m.find("records"), *sum = m.find("checksum"),
-                              *file = m.find("data_file"), *format = m.find("format"), *shard = m.find("shard");
-    const datasets::JsonValue* value = sum ? sum->find("value") : nullptr;
-    if (!bytes || !records || !value || !format || !shard || !shard->find("k"))
-        return usage("manifest '" + manifest + "' lacks bytes, records, format, shard or checksum");
+int check_manifest(const App& app, const std::string& manifest, std::string data) {
+    std::string text, err;
+    if (!datasets::read_small_file(manifest, datasets::manifest_size_limit, text, err))
+        return app.fail("manifest: " + err, exit_usage);
+    datasets::ManifestInfo m;
+    if (!datasets::parse_manifest(text, m, err)) return app.fail("manifest '" + manifest + "': " + err, exit_usage);
     if (data.empty()) {
-        if (!file || !file->is_string() || file->text.empty()) return usage("the manifest names no data file; give DATA");
+        if (m.data_file.empty()) return app.fail("the manifest names no data file; give DATA", exit_usage);
         // The data file sits next to its manifest: the manifest's directory + data_file's base name.
-        const std::string& df = file->text;
+        const std::string& df = m.data_file;
         std::string base = df.rfind('/') == std::string::npos ? df : df.substr(df.rfind('/') + 1);
         data = (manifest.find('/') == std::string::npos ? "" : manifest.substr(0, manifest.rfind('/') + 1)) + base;
     }
-    std::FILE* f = std::fopen(data.c_str(), "rb");
-    if (!f) return usage("cannot open data file '" + data + "'");
-    std::uint64_t h = datasets::fnv1a_init, n = 0, lines = 0;
-    bool at_line_start = true, line_has_text = false;
-    char buf[1 << 16];
-    std::size_t got;
-    while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) {
-        h = datasets::fnv1a_update(h, buf, got);
-        n += got;
-        for (std::size_t i = 0; i < got; ++i) {
-            if (buf[i] == '\n') {
-                lines += line_has_text;
-                line_has_text = false;
-                at_line_start = true;
-            } else {
-                line_has_text = true;
-                at_line_start = false;
-            }
-        }
-    }
-    std::fclose(f);
-    lines += line_has_text;
-    (void)at_line_start;
-    if (format->text == "csv" && shard->find("k")->text == "1" && lines > 0) --lines;  // the header row
-    char hex[32];
-    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+    datasets::DataFacts facts;
+    if (!datasets::compute_data_facts(data, m.format, m.shard_k, facts, err)) return app.fail(err, exit_usage);
     bool ok = true;
-    auto check = [&](const char* what, const std::string& want, const std::string& got_text) {
-        bool same = want == got_text;
-        std::printf("%-9s manifest %-20s file %-20s %s\n", what, want.c_str(), got_text.c_str(), same ? "ok" : "MISMATCH");
+    std::string out;
+    auto check = [&](const char* what, const std::string& want, const std::string& got) {
+        bool same = want == got;
+        char buf[256];
+        std::snprintf(buf, sizeof buf, "%-9s manifest %-20s file %-20s %s\n", what, want.c_str(), got.c_str(),
+                      same ? "ok" : "MISMATCH");
+        out += buf;
         ok = ok && same;
     };
-    check("bytes", bytes->text, std::to_string(n));
-    check("records", records->text, std::to_string(lines));
-    check("checksum", value->text, hex);
-    std::printf("result: %s\n", ok ? "PASS" : "FAIL");
-    return ok ? 0 : 1;
+    check("bytes", std::to_string(m.bytes), std::to_string(facts.bytes));
+    check("records", std::to_string(m.records), std::to_string(facts.records));
+    check("checksum", m.checksum_value, facts.checksum);
+    out += std::string("result: ") + (ok ? "PASS" : "FAIL") + "\n";
+    if (!write_stdout(out)) return app.fail("cannot write to standard output");
+    return ok ? exit_ok : exit_failure;
+}
+
+std::string json_program(const std::string& cmd, const datasets::ProgramRun& run,
+                         const datasets::ProgramRun::Outcome& o, std::uint64_t lines_total) {
+    using End = datasets::ProgramRun::Outcome::End;
+    const char* end = o.end == End::exited     ? "exited"
+                    : o.end == End::signaled   ? "signaled"
+                    : o.end == End::timed_out  ? "timed_out"
+                    : o.end == End::interrupted ? "interrupted"
+                                               : "not_started";
+    std::string j = "{\"command\":" + formats::json_quote(cmd) + ",\"end\":\"" + end + "\"";
+    if (o.end == End::exited) j += ",\"exit_code\":" + std::to_string(o.code);
+    if (o.end == End::signaled) j += ",\"signal\":" + std::to_string(o.signal);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.3f", o.seconds);
+    j += std::string(",\"seconds\":") + buf;
+    if (run.timeout_seconds() > 0)
+        j += ",\"timeout_seconds\":" + formats::shortest_decimal(run.timeout_seconds());
+    else
+        j += ",\"timeout_seconds\":\"inf\"";
+    j += ",\"input_lines\":" + std::to_string(lines_total) + ",\"input_lines_written\":" +
+         std::to_string(run.input_lines_written()) + ",\"stdin_closed_early\":" +
+         (run.stdin_closed_early() ? "true" : "false") + "}";
+    return j;
 }
 
 int run_verify(int argc, char** argv) {
-    if (argc >= 3 && std::string(argv[1]) == "--check-manifest")
-        return check_manifest(argv[2], argc >= 4 ? argv[3] : "");
-    std::string dataset, results, run_cmd, impl_name, report_json;
+    App app("verify", verify_text);
+    std::string dataset, results, run_cmd, report_json, manifest, output = "-";
+    datasets::Builtin builtin = datasets::Builtin::fast;
     bool run_hex = false, quiet = false;
     unsigned threads = 0;
+    double timeout = default_timeout;
+    NumberMode numbers = NumberMode::exact;
     datasets::VerifyOptions vopt;
-    for (int i = 1; i < argc; ++i) {
-        std::string a = argv[i], v;
-        auto need = [&](std::string& out) {
-            if (auto eq = a.find('='); a.rfind("--", 0) == 0 && eq != std::string::npos) {
-                out = a.substr(eq + 1);
-                return true;
-            }
-            if (i + 1 >= argc) return false;
-            out = argv[++i];
-            return true;
-        };
-        std::string key = a.substr(0, a.find('='));
-        std::uint64_t n = 0;
-        if (key == "--help" || key == "-h") {
-            std::fputs(verify_help, stdout);
-            return 0;
-        } else if (key == "--results") {
-            if (!need(results)) return usage("--results needs a file");
-        } else if (key == "--run") {
-            if (!need(run_cmd) || run_cmd.empty()) return usage("--run needs a command");
-        } else if (key == "--run-input") {
-            if (!need(v) || (v != "hex" && v != "decimal")) return usage("--run-input must be decimal or hex");
-            run_hex = v == "hex";
-        } else if (key == "--implementation") {
-            if (!need(impl_name)) return usage("--implementation needs a name");
-        } else if (key == "--report-json") {
-            if (!need(report_json)) return usage("--report-json needs a file");
-        } else if (key == "--max-ulps" || key == "--max-misclassified" || key == "--worst" || key == "--threads") {
-            if (!need(v) || !parse_u64(v, n)) return usage(key + " needs a non-negative integer");
-            if (key == "--max-ulps") vopt.max_ulps = n;
-            if (key == "--max-misclassified") vopt.max_misclassified = n;
-            if (key == "--worst") vopt.worst = static_cast<std::size_t>(std::min<std::uint64_t>(n, 100000));
-            if (key == "--threads") threads = static_cast<unsigned>(std::min<std::uint64_t>(n, 1024));
-        } else if (key == "--quiet") {
-            quiet = true;
-        } else if (!a.empty() && a[0] == '-' && a != "-") {
-            return usage("unknown option '" + a + "'");
-        } else if (dataset.empty()) {
-            dataset = a;
-        } else {
-            return usage("more than one dataset given");
+    app.positional("DATASET", dataset, "the certified dataset (with --check-manifest: DATA)");
+    app.text("--results", "FILE", results, "the answers, one line per record (a file or FIFO)");
+    app.text("--run", "CMD", run_cmd, "run CMD with /bin/sh; its stdout gives the answers");
+    app.choice("--run-input", "F", run_hex, {{"decimal", false}, {"hex", true}},
+               "the numbers --run's program reads: decimal (default: shortest round-trip\n"
+               "decimals) or hex (C99 hex floats)");
+    app.choice("--implementation", "IMPL", builtin,
+               {{"fast", datasets::Builtin::fast}, {"seed", datasets::Builtin::seed},
+                {"exact", datasets::Builtin::exact}, {"certified", datasets::Builtin::certified}},
+               "a built-in implementation: fast (the library's double path), seed (the seed's\n"
+               "method in double), exact or certified (self-check)");
+    app.custom("--timeout", "SECONDS", "--run: kill the program's process group after SECONDS (default 600;\n0 = no limit); a timeout is a FAIL",
+               real_option("--timeout", timeout));
+    app.number("--max-ulps", "U", vopt.max_ulps, 0, std::numeric_limits<std::uint64_t>::max() - 1,
+               "FAIL when a coordinate is more than U ulps off (default: no limit)");
+    app.custom("--max-norm-ulps", "X", "FAIL when |N_answer - N| / R exceeds X units of 2^-53 (default: no limit)",
+               real_option("--max-norm-ulps", vopt.max_norm_ulps));
+    app.custom("--max-error", "E", "FAIL when |N_answer - N| exceeds E, in the input's units (default: no limit)",
+               real_option("--max-error", vopt.max_error));
+    app.number("--max-misclassified", "M", vopt.max_misclassified, 0, std::numeric_limits<std::uint64_t>::max() - 1,
+               "FAIL when more than M answers are misclassified (default: no limit)");
+    app.flag("--allow-missing", vopt.allow_missing, "records without an answer are no reason for FAIL");
+    app.number("--worst", "K", vopt.worst, 0, 100000, "keep the K worst cases per family (default 10)");
+    app.text("--report-json", "FILE", report_json, "also write the report as JSON (docs/datasets.md)");
+    app.add_output(output, "the text report");
+    app.add_threads(threads);
+    app.add_numbers(numbers);
+    app.flag("--quiet", quiet, "print only the summary: counts, result and every reason");
+    app.text("--check-manifest", "FILE", manifest, "check a data file against its manifest (see above)");
+    app.set_epilog(verify_epilog);
+    app.check([&] {
+        const int sources = app.given("--results") + app.given("--run") + app.given("--implementation");
+        if (!manifest.empty()) {
+            if (sources) return std::string("--check-manifest takes no --results, --run or --implementation");
+            return std::string();
         }
-    }
-    if (dataset.empty()) return usage("no dataset given");
-    int sources = !results.empty() + !run_cmd.empty() + !impl_name.empty();
-    if (sources != 1) return usage("give exactly one of --results, --run, --implementation");
-    datasets::Builtin builtin{};
-    if (!impl_name.empty()) {
-        if (!datasets::parse_builtin(impl_name, builtin)) return usage("unknown implementation '" + impl_name + "'");
-        if (builtin == datasets::Builtin::seed && !datasets::seed_method_available())
-            return usage("the seed's method is not available in this build");
-    }
-    if (!run_cmd.empty() && dataset == "-") return usage("--run needs the dataset in a file (it is read twice)");
+        if (dataset.empty()) return std::string("no dataset given");
+        if (sources != 1) return std::string("give exactly one of --results, --run, --implementation");
+        if (!run_cmd.empty() && dataset == "-") return std::string("--run needs the dataset in a file (it is read twice)");
+        if (app.given("--run-input") && run_cmd.empty()) return std::string("--run-input needs --run");
+        if (app.given("--timeout") && run_cmd.empty()) return std::string("--timeout needs --run");
+        return std::string();
+    });
+    if (int rc = app.parse(argc, argv); rc >= 0) return rc;
+    (void)numbers;  // answers are compared as binary64 in either mode (docs/datasets.md)
+    if (!manifest.empty()) return check_manifest(app, manifest, dataset);
+    if (app.given("--implementation") && builtin == datasets::Builtin::seed && !datasets::seed_method_available())
+        return app.usage_error("the seed's method is not available in this build");
+
+    // A write to a closed pipe (our stdout, the program's stdin) gives EPIPE, never SIGPIPE.
+    ::signal(SIGPIPE, SIG_IGN);
+    if (std::string p = datasets::input_file_problem(dataset, run_cmd.empty()); !p.empty())
+        return app.fail("dataset: " + p + (run_cmd.empty() ? "" : " (--run reads the dataset twice)"), exit_usage);
+    if (!results.empty())
+        if (std::string p = datasets::input_file_problem(results, true); !p.empty()) return app.fail("results: " + p, exit_usage);
 
     auto open_dataset = [&](std::ifstream& f) -> std::istream* {
         if (dataset == "-") return &std::cin;
         f.open(dataset, std::ios::binary);
         return f ? &f : nullptr;
     };
-    TempFiles temps;
-    std::string run_output;
-    if (!run_cmd.empty()) {  // pass 1: the program's input, then one run of the program
-        std::string in_path = temp_path("in");
-        run_output = temp_path("out");
-        if (in_path.empty() || run_output.empty()) return usage("cannot create temporary files");
-        temps.paths = {in_path, run_output};
-        std::ifstream df;
-        std::istream* ds = open_dataset(df);
-        if (!ds) return usage("cannot open dataset '" + dataset + "'");
-        std::ofstream in(in_path, std::ios::binary);
-        datasets::DatasetReader reader(*ds);
-        datasets::DatasetRecord rec;
-        std::string line, err;
-        bool ok = true;
-        while (reader.next(rec, line, ok, err)) {
-            if (!ok) {
-                std::fprintf(stderr, "alhazen verify: %s\n", err.c_str());
-                return 2;
+    auto input_error = [&](const std::string& e) { return app.fail(e, exit_usage); };
+
+    // --run: pass 1 of the dataset feeds the program's stdin, chunk by chunk.
+    std::ifstream df1;
+    std::unique_ptr<datasets::DatasetReader> reader1;
+    std::uint64_t input_lines = 0;
+    std::unique_ptr<StopSignals> stop_signals;
+    std::unique_ptr<datasets::ProgramRun> run;
+    std::ifstream rf;
+    std::unique_ptr<datasets::ResultsReader> answers_in;
+    if (!run_cmd.empty()) {
+        std::istream* ds = open_dataset(df1);
+        if (!ds) return input_error("cannot open dataset '" + dataset + "'");
+        reader1 = std::make_unique<datasets::DatasetReader>(*ds);
+        auto produce = [&reader1, &input_lines, run_hex](std::string& chunk) {
+            datasets::DatasetRecord rec;
+            std::string line, err;
+            bool ok = true;
+            while (chunk.size() < (std::size_t{1} << 16) && reader1->next(rec, line, ok, err)) {
+                if (!ok) break;  // pass 2 reports the line
+                if (rec.error) continue;
+                chunk += datasets::program_input_line(rec.query, run_hex);
+                chunk += '\n';
+                ++input_lines;
             }
-            if (!rec.error) in << datasets::program_input_line(rec.query, run_hex) << '\n';
-        }
-        in.close();
-        std::string cmd = "(" + run_cmd + ") < " + shell_quote(in_path) + " > " + shell_quote(run_output);
-        int rc = std::system(cmd.c_str());
-        if (rc == -1 || !WIFEXITED(rc))
-            std::fprintf(stderr, "alhazen verify: warning: the program could not be run or was killed\n");
-        else if (WEXITSTATUS(rc) != 0)
-            std::fprintf(stderr, "alhazen verify: warning: the program exited with status %d\n", WEXITSTATUS(rc));
+            return !chunk.empty();
+        };
+        g_stop = 0;
+        stop_signals = std::make_unique<StopSignals>();
+        run = std::make_unique<datasets::ProgramRun>();
+        std::string err;
+        if (!run->start(run_cmd, produce, timeout, &g_stop, err)) return app.fail("--run: " + err, exit_usage);
+        g_pgid = run->group();
+        datasets::ProgramRun* r = run.get();
+        answers_in = std::make_unique<datasets::ResultsReader>([r](char* b, std::size_t n) { return r->read(b, n); });
+    } else if (!results.empty()) {
+        rf.open(results, std::ios::binary);
+        if (!rf) return input_error("cannot open results '" + results + "'");
+        answers_in = std::make_unique<datasets::ResultsReader>(rf);
     }
+    auto interrupted = [&]() {
+        if (run) run->finish();
+        g_pgid = 0;
+        const int sig = g_stop;
+        std::fprintf(stderr, "alhazen verify: interrupted by signal %d; the program's process group was killed\n", sig);
+        return 128 + sig;
+    };
 
     std::ifstream df;
     std::istream* ds = open_dataset(df);
-    if (!ds) return usage("cannot open dataset '" + dataset + "'");
-    std::ifstream rf;
-    std::unique_ptr<datasets::ResultsReader> answers_in;
-    if (!results.empty() || !run_cmd.empty()) {
-        const std::string& path = results.empty() ? run_output : results;
-        rf.open(path, std::ios::binary);
-        if (!rf) return usage("cannot open results '" + path + "'");
-        answers_in = std::make_unique<datasets::ResultsReader>(rf);
-    }
+    if (!ds) return input_error("cannot open dataset '" + dataset + "'");
     datasets::Verifier verifier(vopt);
     datasets::DatasetReader reader(*ds);
     std::vector<datasets::DatasetRecord> batch;
     std::vector<std::string> lines;
     std::vector<datasets::Answer> answers;
-    std::string order_error;
+    std::uint64_t dataset_records = 0;
     bool more = true;
     while (more) {
         batch.clear();
         lines.clear();
+        answers.clear();
         datasets::DatasetRecord rec;
         std::string line, err;
         bool ok = true;
         while (batch.size() < 4096 && (more = reader.next(rec, line, ok, err))) {
-            if (!ok) {
-                std::fprintf(stderr, "alhazen verify: %s\n", err.c_str());
-                return 2;
-            }
+            if (!ok) return input_error(err);
+            ++dataset_records;
+            if (g_stop) return interrupted();
             if (rec.error) {
                 verifier.add_dataset_error();
+                if (answers_in) answers_in->skip_record(rec.key.index);
                 continue;
             }
+            if (answers_in) answers.push_back(answers_in->answer_for(rec.key.index));
+            if (answers_in && !answers_in->dataset_order_error().empty())
+                return input_error("dataset '" + dataset + "': " + answers_in->dataset_order_error());
             batch.push_back(rec);
-            lines.push_back(line);
+            lines.push_back(reader.record_json(line));
         }
-        if (answers_in) {
-            answers.clear();
-            for (const auto& r : batch) answers.push_back(answers_in->answer_for(r.key.index, order_error));
-        } else {
-            datasets::builtin_answers(builtin, batch, answers, threads);
-        }
+        if (!answers_in) datasets::builtin_answers(builtin, batch, answers, threads);
         for (std::size_t i = 0; i < batch.size(); ++i) verifier.add(batch[i], lines[i], answers[i]);
     }
-    if (!order_error.empty()) std::fprintf(stderr, "alhazen verify: warning: %s\n", order_error.c_str());
-    if (answers_in && answers_in->unmatched())
-        std::fprintf(stderr, "alhazen verify: warning: %llu answers matched no dataset record\n",
-                     static_cast<unsigned long long>(answers_in->unmatched()));
-    std::string impl = !impl_name.empty() ? impl_name : !run_cmd.empty() ? "run: " + run_cmd : "results: " + results;
-    std::string text = verifier.text_report(impl);
-    if (quiet) text = text.substr(text.rfind("result: "));
-    std::fputs(text.c_str(), stdout);
-    if (!report_json.empty()) {
-        std::ofstream rj(report_json, std::ios::binary);
-        rj << verifier.json_report(impl);
-        if (!rj) {
-            std::fprintf(stderr, "alhazen verify: cannot write '%s'\n", report_json.c_str());
-            return 2;
-        }
+    if (dataset_records == 0) return input_error("dataset '" + dataset + "' has no records");
+    const char* builtin_name = builtin == datasets::Builtin::fast  ? "fast"
+                             : builtin == datasets::Builtin::seed  ? "seed"
+                             : builtin == datasets::Builtin::exact ? "exact"
+                                                                   : "certified";
+    std::string impl = app.given("--implementation") ? std::string(builtin_name)
+                     : !run_cmd.empty()              ? "run: " + run_cmd
+                                                     : "results: " + results;
+    if (answers_in) verifier.set_match(answers_in->finish());
+    if (g_stop) return interrupted();
+    if (run) {
+        datasets::ProgramRun::Outcome o = run->finish();
+        g_pgid = 0;
+        if (g_stop) return interrupted();
+        stop_signals.reset();
+        datasets::ExternalStatus ext;
+        ext.text = "program: " + datasets::describe(o, timeout);
+        if (run->stdin_closed_early())
+            ext.text += "; it closed its input after " + std::to_string(run->input_lines_written()) + " of " +
+                        std::to_string(input_lines) + " lines";
+        using End = datasets::ProgramRun::Outcome::End;
+        if (o.end != End::exited || o.code != 0) ext.failures.push_back("the program " + datasets::describe(o, timeout));
+        ext.json = json_program(run_cmd, *run, o, input_lines);
+        verifier.set_program(std::move(ext));
     }
-    return verifier.passed() ? 0 : 1;
+
+    formats::OutputFile out;
+    if (!app.open_output(out, output)) return exit_failure;
+    out.write(quiet ? verifier.summary_text() : verifier.text_report(impl));
+    if (!app.finish_output(out)) return exit_failure;
+    if (!report_json.empty()) {
+        formats::OutputFile rj;
+        if (!app.open_output(rj, report_json)) return exit_failure;
+        rj.write(verifier.json_report(impl));
+        if (!app.finish_output(rj)) return exit_failure;
+    }
+    return verifier.passed() ? exit_ok : exit_failure;
 }
 
 const Registration reg{{"verify", "check an implementation's answers against a certified dataset", &run_verify}};

@@ -6,10 +6,24 @@
 // component's JSON quoting; numbers that may exceed 2^53 are JSON integers
 // (exact in the text; readers that map JSON numbers to doubles may round
 // counts above 2^53, which no realistic run reaches).
+// The checking side (manifest.hpp): parse_manifest validates the fields
+// --check-manifest uses (schema, format, shard.k, bytes, records, checksum
+// algorithm and value); files are opened only after stat says what they
+// are (a directory or a device is refused before any read).
+#include "datasets/manifest.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <vector>
 
 #include "datasets/dataset_record.hpp"
 #include "datasets/generate.hpp"
+#include "datasets/json_read.hpp"
 #include "formats/records.hpp"
 
 namespace alhazen::datasets {
@@ -22,7 +36,153 @@ std::string hex64(std::uint64_t v) {
     return buf;
 }
 
+bool uint_text(const std::string& t, std::uint64_t& out) {
+    if (t.empty() || t.size() > 19) return false;
+    std::uint64_t v = 0;
+    for (char c : t) {
+        if (c < '0' || c > '9') return false;
+        v = v * 10 + static_cast<std::uint64_t>(c - '0');
+    }
+    out = v;
+    return true;
+}
+
+bool uint_field(const JsonValue* v, std::uint64_t& out) {
+    return v && v->kind == JsonValue::Kind::number && uint_text(v->text, out);
+}
+
+const char* file_kind(mode_t m) {
+    if (S_ISDIR(m)) return "a directory";
+    if (S_ISCHR(m)) return "a character device";
+    if (S_ISBLK(m)) return "a block device";
+    if (S_ISSOCK(m)) return "a socket";
+    if (S_ISFIFO(m)) return "a FIFO";
+    return "not a regular file";
+}
+
 }  // namespace
+
+bool parse_manifest(std::string_view text, ManifestInfo& out, std::string& error) {
+    JsonValue m;
+    if (!parse_json(text, m, error)) return error = "not JSON: " + error, false;
+    if (!m.is_object()) return error = "not a JSON object", false;
+    out = ManifestInfo{};
+    if (!uint_field(m.find("schema"), out.schema)) return error = "field 'schema' missing or not an integer", false;
+    if (out.schema != static_cast<std::uint64_t>(dataset_schema_version))
+        return error = "unsupported schema version " + std::to_string(out.schema) + " (this version reads schema " +
+                       std::to_string(dataset_schema_version) + ")",
+               false;
+    const JsonValue* fmt = m.find("format");
+    if (!fmt || !fmt->is_string() || (fmt->text != "jsonl" && fmt->text != "csv"))
+        return error = "field 'format' missing or not \"jsonl\" or \"csv\"", false;
+    out.format = fmt->text;
+    if (const JsonValue* df = m.find("data_file")) {
+        if (!df->is_string()) return error = "field 'data_file' is not a string", false;
+        out.data_file = df->text;
+    }
+    const JsonValue* shard = m.find("shard");
+    if (!shard || !shard->is_object() || !uint_field(shard->find("k"), out.shard_k) || out.shard_k == 0)
+        return error = "field 'shard.k' missing or not a positive integer", false;
+    if (!uint_field(m.find("bytes"), out.bytes)) return error = "field 'bytes' missing or not an integer", false;
+    if (!uint_field(m.find("records"), out.records)) return error = "field 'records' missing or not an integer", false;
+    const JsonValue* sum = m.find("checksum");
+    if (!sum || !sum->is_object()) return error = "field 'checksum' missing or not an object", false;
+    const JsonValue* alg = sum->find("algorithm");
+    if (!alg || !alg->is_string()) return error = "field 'checksum.algorithm' missing or not a string", false;
+    if (alg->text != "fnv1a64")
+        return error = "unknown checksum algorithm " + formats::json_quote(alg->text) + " (this version knows \"fnv1a64\")",
+               false;
+    out.checksum_algorithm = alg->text;
+    const JsonValue* val = sum->find("value");
+    bool hex = val && val->is_string() && val->text.size() == 16;
+    for (std::size_t i = 0; hex && i < 16; ++i)
+        hex = (val->text[i] >= '0' && val->text[i] <= '9') || (val->text[i] >= 'a' && val->text[i] <= 'f');
+    if (!hex) return error = "field 'checksum.value' missing or not 16 lowercase hex digits", false;
+    out.checksum_value = val->text;
+    return true;
+}
+
+std::string input_file_problem(const std::string& path, bool allow_stream) {
+    if (path == "-") return allow_stream ? "" : "standard input cannot be used here (a file is needed)";
+    struct stat st;
+    if (::stat(path.c_str(), &st) != 0) return "cannot open '" + path + "': " + std::strerror(errno);
+    if (S_ISREG(st.st_mode)) return "";
+    if (S_ISFIFO(st.st_mode) && allow_stream) return "";
+    return "'" + path + "' is " + file_kind(st.st_mode) + ", not a " + (allow_stream ? "file or FIFO" : "regular file");
+}
+
+bool read_small_file(const std::string& path, std::size_t limit, std::string& out, std::string& error) {
+    if (std::string p = input_file_problem(path, false); !p.empty()) return error = p, false;
+    int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return error = "cannot open '" + path + "': " + std::strerror(errno), false;
+    struct stat st;
+    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        ::close(fd);
+        return error = "'" + path + "' is not a regular file", false;
+    }
+    if (static_cast<std::uint64_t>(st.st_size) > limit) {
+        ::close(fd);
+        return error = "'" + path + "' is larger than " + std::to_string(limit) + " bytes", false;
+    }
+    out.clear();
+    char buf[1 << 16];
+    for (;;) {
+        ssize_t r = ::read(fd, buf, sizeof buf);
+        if (r < 0 && errno == EINTR) continue;
+        if (r < 0) {
+            error = "cannot read '" + path + "': " + std::strerror(errno);
+            ::close(fd);
+            return false;
+        }
+        if (r == 0) break;
+        if (out.size() + static_cast<std::size_t>(r) > limit) {
+            ::close(fd);
+            return error = "'" + path + "' is larger than " + std::to_string(limit) + " bytes", false;
+        }
+        out.append(buf, static_cast<std::size_t>(r));
+    }
+    ::close(fd);
+    return true;
+}
+
+bool compute_data_facts(const std::string& path, const std::string& format, std::uint64_t shard_k, DataFacts& out,
+                        std::string& error) {
+    if (std::string p = input_file_problem(path, true); !p.empty() || path == "-")
+        return error = p.empty() ? std::string("the data file must be named") : p, false;
+    int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return error = "cannot open data file '" + path + "': " + std::strerror(errno), false;
+    std::uint64_t h = fnv1a_init, n = 0, lines = 0;
+    bool line_has_text = false;
+    std::vector<char> buf(1 << 16);
+    for (;;) {
+        ssize_t r = ::read(fd, buf.data(), buf.size());
+        if (r < 0 && errno == EINTR) continue;
+        if (r < 0) {
+            error = "cannot read data file '" + path + "': " + std::strerror(errno);
+            ::close(fd);
+            return false;
+        }
+        if (r == 0) break;
+        const std::size_t got = static_cast<std::size_t>(r);
+        h = fnv1a_update(h, buf.data(), got);
+        n += got;
+        for (std::size_t i = 0; i < got; ++i) {
+            if (buf[i] == '\n') {
+                lines += line_has_text;
+                line_has_text = false;
+            } else {
+                line_has_text = true;
+            }
+        }
+    }
+    ::close(fd);
+    lines += line_has_text;
+    if (format == "csv" && shard_k == 1 && lines > 0) --lines;  // the header row
+    out.bytes = n;
+    out.records = lines;
+    out.checksum = hex64(h);
+    return true;
+}
 
 std::string manifest_json(const GenerateOptions& opt, const GenerateSummary& s, const std::string& data_file) {
     using formats::json_quote;

@@ -1,17 +1,22 @@
-// Inputs of `verify`: see verify_io.hpp for the results format.
-// Degenerate cases: CRLF line ends, blank and '#' lines, a reflects answer
-// without three finite numbers (unparsable), answers for indices absent
-// from the dataset (unmatched, counted), out-of-order indices (reported
-// once; later answers are matched as well as possible), dataset lines that
-// are not records (reported with their line number).
+// Inputs of `verify`: see verify_io.hpp for the line limit, the results
+// format and the matching rules.
+// Degenerate cases: CRLF line ends, blank and '#' lines, NUL bytes (a line
+// of NULs is just an unreadable line), a last line without '\n', a line
+// longer than the limit (skipped in bounded memory, reported), a reflects
+// answer without three numbers (unparsable), answers for indices absent
+// from the dataset (extra), out-of-order and duplicated indices (counted),
+// a dataset whose indices do not ascend (an input error with indexed
+// answers), dataset lines that are not records (reported with their line
+// number).
 #include "datasets/verify_io.hpp"
 
 #include <cmath>
-#include <thread>
+#include <cstring>
 
 #include "alhazen/alhazen.hpp"
 #include "datasets/fast_format.hpp"
 #include "datasets/json_read.hpp"
+#include "formats/records.hpp"
 
 namespace alhazen::datasets {
 
@@ -26,7 +31,7 @@ bool status_word(const std::string& w, Answer::Kind& k) {
 }
 
 bool all_digits(const std::string& s) {
-    if (s.empty() || s.size() > 20) return false;
+    if (s.empty() || s.size() > 19) return false;  // < 10^19 < 2^64: no overflow
     for (char c : s)
         if (c < '0' || c > '9') return false;
     return true;
@@ -36,20 +41,97 @@ void strip(std::string& s) {
     while (!s.empty() && (s.back() == '\r' || s.back() == ' ' || s.back() == '\t')) s.pop_back();
 }
 
+// Two answers say the same thing (same status; same bits of N when reflecting, -0 == +0, NaN == NaN).
+bool same_answer(const Answer& a, const Answer& b) {
+    if (a.kind != b.kind) return false;
+    if (a.kind == Answer::Kind::unparsable) return a.text == b.text;
+    if (a.kind != Answer::Kind::reflects) return true;
+    for (int i = 0; i < 3; ++i) {
+        if (std::isnan(a.n[i]) && std::isnan(b.n[i])) continue;
+        if (!(a.n[i] == b.n[i])) return false;
+    }
+    return true;
+}
+
 }  // namespace
+
+LineReader::Status LineReader::next(std::string& line) {
+    line.clear();
+    if (done_) return Status::end;
+    bool too_long = false, any = false;
+    for (;;) {
+        if (pos_ == end_) {
+            long got = fill_(buf_.data(), buf_.size());
+            if (got < 0) {
+                done_ = true;
+                return Status::error;
+            }
+            if (got == 0) {
+                done_ = true;
+                if (!any) return Status::end;
+                ++line_no_;
+                return too_long ? Status::too_long : Status::line;
+            }
+            pos_ = 0;
+            end_ = static_cast<std::size_t>(got);
+        }
+        any = true;
+        const char* start = buf_.data() + pos_;
+        const void* nl = std::memchr(start, '\n', end_ - pos_);
+        const std::size_t take = nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - start) : end_ - pos_;
+        if (!too_long) {
+            if (line.size() + take > limit_) {
+                too_long = true;
+                line.append(start, std::min<std::size_t>(take, limit_ - line.size()));
+                line.resize(std::min<std::size_t>(line.size(), 64));
+                line.shrink_to_fit();
+            } else {
+                line.append(start, take);
+            }
+        }
+        pos_ += take;
+        if (nl) {
+            ++pos_;
+            ++line_no_;
+            return too_long ? Status::too_long : Status::line;
+        }
+    }
+}
+
+LineReader::Fill istream_fill(std::istream& in) {
+    return [&in](char* buf, std::size_t n) -> long {
+        if (in.bad()) return -1;
+        in.read(buf, static_cast<std::streamsize>(n));
+        long got = static_cast<long>(in.gcount());
+        if (got == 0 && in.bad()) return -1;
+        return got;
+    };
+}
 
 bool DatasetReader::next(DatasetRecord& rec, std::string& line, bool& ok, std::string& error) {
     for (;;) {
-        if (!std::getline(in_, line)) return false;
-        ++line_no_;
+        LineReader::Status s = lines_.next(line);
+        if (s == LineReader::Status::end) return false;
+        const std::string where = "dataset line " + std::to_string(lines_.line_number() + (s == LineReader::Status::error));
+        if (s == LineReader::Status::error) {
+            ok = false;
+            error = where + ": read error";
+            return true;
+        }
+        if (s == LineReader::Status::too_long) {
+            ok = false;
+            error = where + ": longer than the line limit of " + std::to_string(line_limit) + " bytes (not a dataset record)";
+            return true;
+        }
         strip(line);
         if (line.empty()) continue;
         if (!started_) {
             started_ = true;
             if (line.rfind("schema,", 0) == 0) {
                 csv_ = true;
+                split_csv_line(line, header_);
                 if (!csv_parser_.header(line, error)) {
-                    error = "dataset line " + std::to_string(line_no_) + ": " + error;
+                    error = where + ": " + error;
                     ok = false;
                     return true;
                 }
@@ -58,9 +140,22 @@ bool DatasetReader::next(DatasetRecord& rec, std::string& line, bool& ok, std::s
         }
         std::string why;
         ok = csv_ ? csv_parser_.parse(line, rec, why) : parse_record_jsonl(line, rec, why);
-        if (!ok) error = "dataset line " + std::to_string(line_no_) + ": " + why;
+        if (!ok) error = where + ": " + why;
         return true;
     }
+}
+
+std::string DatasetReader::record_json(const std::string& line) const {
+    if (!csv_) return line;  // a JSON object: parse_record_jsonl accepted it
+    std::vector<std::string> cells;
+    split_csv_line(line, cells);
+    std::string o = "{";
+    for (std::size_t i = 0; i < cells.size() && i < header_.size(); ++i) {
+        if (cells[i].empty()) continue;
+        if (o.size() > 1) o += ',';
+        o += formats::json_quote(header_[i]) + ":" + formats::json_quote(cells[i]);
+    }
+    return o + "}";
 }
 
 bool parse_answer_line(const std::string& raw, Answer& out, bool& has_index, std::uint64_t& index) {
@@ -81,6 +176,10 @@ bool parse_answer_line(const std::string& raw, Answer& out, bool& has_index, std
             has_index = true;
             index = std::stoull(ix->text);
         }
+        if (const JsonValue* ln = o.find("line"); ln && ln->kind == JsonValue::Kind::number && all_digits(ln->text)) {
+            out.has_seq = true;
+            out.seq = std::stoull(ln->text);
+        }
         const JsonValue* st = o.find("status");
         Answer::Kind k;
         if (!st || !st->is_string() || !status_word(st->text, k)) return true;
@@ -91,8 +190,13 @@ bool parse_answer_line(const std::string& raw, Answer& out, bool& has_index, std
                 const JsonValue& v = n->items[i];
                 if ((!v.is_string() && v.kind != JsonValue::Kind::number) || !parse_double_text(v.text, out.n[i])) {
                     // A non-finite number is an answer with an infinite error, not an unreadable one.
-                    if (v.text == "nan" || v.text == "inf" || v.text == "-inf" || v.text == "NaN") {
+                    if (v.text == "nan" || v.text == "NaN") {
                         out.n[i] = NAN;
+                        continue;
+                    }
+                    if (v.text == "inf" || v.text == "-inf" || v.text == "+inf" || v.text == "Infinity" ||
+                        v.text == "-Infinity") {
+                        out.n[i] = v.text[0] == '-' ? -INFINITY : INFINITY;
                         continue;
                     }
                     return true;
@@ -124,11 +228,14 @@ bool parse_answer_line(const std::string& raw, Answer& out, bool& has_index, std
         if (tok.size() != p + 4) return true;
         for (int i = 0; i < 3; ++i) {
             const std::string& t = tok[p + 1 + static_cast<std::size_t>(i)];
+            if (t.size() > 1000) return true;
             char* end = nullptr;
             double v = std::strtod(t.c_str(), &end);
             if (end != t.c_str() + t.size() || t.empty()) return true;
             out.n[i] = v;  // NaN and infinities are kept: they count as infinite errors
         }
+    } else if (tok.size() != p + 1) {
+        return true;  // a status without N takes no numbers
     }
     out.kind = k;
     return true;
@@ -136,43 +243,140 @@ bool parse_answer_line(const std::string& raw, Answer& out, bool& has_index, std
 
 bool ResultsReader::fetch() {
     std::string line;
-    while (std::getline(in_, line)) {
+    for (;;) {
+        LineReader::Status s = lines_.next(line);
+        if (s == LineReader::Status::end || s == LineReader::Status::error) {
+            if (s == LineReader::Status::error && st_.read_error.empty())
+                st_.read_error = "read error after answer line " + std::to_string(lines_.line_number());
+            eof_ = true;
+            return false;
+        }
         bool has_index = false;
         std::uint64_t ix = 0;
-        if (!parse_answer_line(line, pending_, has_index, ix)) continue;
-        if (!mode_known_) mode_known_ = true, indexed_ = has_index;
-        pending_index_ = ix;
+        if (s == LineReader::Status::too_long) {
+            ++st_.too_long;
+            pending_ = Answer{};
+            pending_.kind = Answer::Kind::unparsable;
+            pending_.text = "<answer line " + std::to_string(lines_.line_number()) + " longer than " +
+                            std::to_string(line_limit) + " bytes, starting '" + line + "'>";
+        } else if (!parse_answer_line(line, pending_, has_index, ix)) {
+            continue;
+        }
+        pending_.line = lines_.line_number();
+        ++st_.lines;
+        if (!mode_known_) {
+            mode_known_ = true;
+            st_.indexed = has_index;
+        }
         have_pending_ = true;
-        any_index_ = any_index_ || has_index;
+        pending_index_ = ix;
+        const bool readable = pending_.kind != Answer::Kind::unparsable;
+        // The form: an unreadable line takes a position in a positional
+        // stream; in an indexed stream it needs an index to be placed.
+        pending_drop_ = false;
+        pending_dup_ = false;
+        if (readable && has_index != st_.indexed) {
+            ++st_.mixed;
+            pending_drop_ = true;
+            return true;
+        }
+        if (st_.indexed && !has_index) {
+            pending_drop_ = true;
+            return true;
+        }
+        // Stream order: compare with the previous answer's index (or "line").
+        const bool keyed = st_.indexed || pending_.has_seq;
+        const std::uint64_t key = st_.indexed ? ix : pending_.seq;
+        if (keyed) {
+            if (have_prev_ && key == prev_key_) {
+                ++st_.duplicates;
+                if (!same_answer(pending_, prev_)) ++st_.contradicting;
+                pending_dup_ = true;
+                return true;
+            }
+            if (have_prev_ && key < prev_key_) ++st_.out_of_order;
+            have_prev_ = true;
+            prev_key_ = key;
+            prev_ = pending_;
+        }
         return true;
     }
-    eof_ = true;
+}
+
+void ResultsReader::drop_pending() {
+    ++st_.extra;
+    if (pending_.kind == Answer::Kind::unparsable) ++st_.unparsable_unmatched;
+    have_pending_ = false;
+}
+
+void ResultsReader::check_record_order(std::uint64_t index) {
+    if (have_record_ && index <= last_record_ && order_error_.empty())
+        order_error_ = "the dataset's indices do not ascend (index " + std::to_string(index) + " after " +
+                       std::to_string(last_record_) + "): indexed answers cannot be matched to it";
+    have_record_ = true;
+    last_record_ = index;
+}
+
+bool ResultsReader::take(std::uint64_t index, bool positional_too, Answer& out) {
+    for (;;) {
+        if (!have_pending_ && !eof_) fetch();
+        if (!have_pending_) break;
+        if (pending_dup_) {  // counted as a duplicate; takes no record
+            have_pending_ = false;
+            continue;
+        }
+        if (pending_drop_) {
+            drop_pending();
+            continue;
+        }
+        if (!st_.indexed) {
+            if (!positional_too) return false;
+            have_pending_ = false;
+            out = pending_;
+            return true;
+        }
+        if (pending_index_ < index) {  // an index no record has, or out of order
+            drop_pending();
+            continue;
+        }
+        break;
+    }
+    if (mode_known_ && st_.indexed) check_record_order(index);
+    if (have_pending_ && st_.indexed && pending_index_ == index) {
+        have_pending_ = false;
+        out = pending_;
+        return true;
+    }
     return false;
 }
 
-Answer ResultsReader::answer_for(std::uint64_t index, std::string& error) {
+Answer ResultsReader::answer_for(std::uint64_t index) {
+    Answer a;
+    if (take(index, true, a)) {
+        ++st_.matched;
+        return a;
+    }
     Answer missing;
     missing.kind = Answer::Kind::missing;
-    if (!have_pending_ && !eof_) fetch();
-    if (!have_pending_) return missing;
-    if (!indexed_) {
-        have_pending_ = false;
-        return pending_;
-    }
-    while (have_pending_ && pending_index_ < index) {
-        ++unmatched_;
-        have_pending_ = false;
-        std::uint64_t before = pending_index_;
-        if (fetch() && pending_index_ < before && error.empty())
-            error = "answers are not in ascending index order (index " + std::to_string(pending_index_) + " after " +
-                    std::to_string(before) + "); sort them first (sort -n)";
-    }
-    if (have_pending_ && pending_index_ == index) {
-        have_pending_ = false;
-        last_index_ = index;
-        return pending_;
-    }
     return missing;
+}
+
+void ResultsReader::skip_record(std::uint64_t index) {
+    Answer a;
+    if (take(index, false, a)) ++st_.ignored;
+}
+
+const MatchStats& ResultsReader::finish() {
+    for (;;) {
+        if (!have_pending_ && !eof_) fetch();
+        if (!have_pending_) break;
+        if (pending_dup_) {
+            have_pending_ = false;
+            continue;
+        }
+        drop_pending();
+    }
+    return st_;
 }
 
 bool parse_builtin(const std::string& name, Builtin& out) {

@@ -1,0 +1,59 @@
+// The checking side of the dataset manifest (docs/datasets.md, "Manifest";
+// the writer, manifest_json(), is declared in generate.hpp): reading a
+// manifest, and recomputing a data file's bytes, record count and checksum
+// for `alhazen verify --check-manifest`.
+// Degenerate cases: a manifest that is not a regular file (a directory, a
+// device, a FIFO) or is longer than manifest_size_limit, malformed JSON, an
+// unknown schema version (only dataset_schema_version is accepted), an
+// unknown checksum algorithm (only "fnv1a64"), missing or mistyped fields:
+// each an error naming the field or the reason.  A data file that is a
+// directory or a device is an error; a FIFO is read as a stream.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace alhazen::datasets {
+
+/// The longest manifest read, in bytes.
+inline constexpr std::size_t manifest_size_limit = std::size_t{16} << 20;
+
+/// What --check-manifest needs from a manifest.
+struct ManifestInfo {
+    std::uint64_t schema = 0;
+    std::string format;              ///< "jsonl" or "csv"
+    std::string data_file;           ///< may be empty
+    std::uint64_t shard_k = 0;       ///< 1-based shard number
+    std::uint64_t bytes = 0, records = 0;
+    std::string checksum_algorithm;  ///< "fnv1a64"
+    std::string checksum_value;      ///< 16 lowercase hex digits
+};
+
+/// Returns true when `text` is a manifest this version can check (schema
+/// dataset_schema_version, checksum algorithm fnv1a64, every needed field
+/// present and well typed); otherwise false with `error` naming the field.
+bool parse_manifest(std::string_view text, ManifestInfo& out, std::string& error);
+
+/// Returns "" when `path` can be read as an input file: a regular file, or
+/// (when `allow_stream`) a FIFO or "-"; otherwise the reason, e.g. "'x' is a
+/// directory", "'z' is a character device, not a data file".
+std::string input_file_problem(const std::string& path, bool allow_stream);
+
+/// Returns true with the whole of the regular file `path` in `out` when it is
+/// at most `limit` bytes; otherwise false with `error` naming the path.
+bool read_small_file(const std::string& path, std::size_t limit, std::string& out, std::string& error);
+
+/// A data file's facts as the manifest states them.
+struct DataFacts {
+    std::uint64_t bytes = 0;
+    std::uint64_t records = 0;  ///< non-blank lines, minus the CSV header of shard 1
+    std::string checksum;       ///< FNV-1a 64, 16 lowercase hex digits
+};
+
+/// Returns true with the facts of data file `path` read as `format` of shard
+/// `shard_k` (in bounded memory); false with `error` naming the path.
+bool compute_data_facts(const std::string& path, const std::string& format, std::uint64_t shard_k, DataFacts& out,
+                        std::string& error);
+
+}  // namespace alhazen::datasets

@@ -4,6 +4,7 @@
 #define BOOST_TEST_MODULE records
 #include <boost/test/unit_test.hpp>
 
+#include <cfloat>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -262,4 +263,113 @@ BOOST_AUTO_TEST_CASE(csv_rows) {
     append_classification_cells(k, s.classification);
     BOOST_TEST(k.size() == classification_csv_columns().size());
     BOOST_TEST(k.str() == "invalid,bad_radius,");
+}
+
+// ------------------------------------------------------------ CSV header
+
+BOOST_AUTO_TEST_CASE(csv_header_first_line_is_skipped) {
+    for (const char* header : {"sx,sy,sz,lx,ly,lz", "SX, SY, SZ, LX, LY, LZ", "s_x,s_y,s_z,l_x,l_y,l_z",
+                               "S.x S.y S.z L.x L.y L.z", "\"sx\",\"sy\",\"sz\",\"lx\",\"ly\",\"lz\"",
+                               "sx,sy,sz,lx,ly,lz,cx,cy,cz,r", "s_x,s_y,s_z,l_x,l_y,l_z,c_x,c_y,c_z,radius",
+                               "  Sx\tsY , sz,lx,ly,lz,CX,cy,cz,R\r"}) {
+        BOOST_TEST_INFO("header: " << header);
+        auto rs = read_all_records(std::string(header) + "\n2,0,0,0,2,0\n");
+        BOOST_REQUIRE_EQUAL(rs.size(), 1u);
+        BOOST_TEST(rs[0].ok);
+        BOOST_TEST(rs[0].line == 2u);  // line numbers still count the header
+        BOOST_TEST(texts(rs[0].query.s) == (std::vector<std::string>{"2", "0", "0"}));
+    }
+    // After a BOM and comments / blank lines, still the first record line.
+    auto rs = read_all_records("\xEF\xBB\xBF# made by a script\n\nsx,sy,sz,lx,ly,lz\n2 0 0 0 2 0\n");
+    BOOST_REQUIRE_EQUAL(rs.size(), 1u);
+    BOOST_TEST(rs[0].ok);
+    BOOST_TEST(rs[0].line == 4u);
+    // A header alone is no record.
+    BOOST_TEST(read_all_records("sx,sy,sz,lx,ly,lz\n").empty());
+}
+
+BOOST_AUTO_TEST_CASE(csv_header_elsewhere_is_an_error_record) {
+    const std::string later = "line 2: a CSV header line (sx,sy,sz,...) is accepted only as the first line, before any record";
+    auto rs = read_all_records("2 0 0 0 2 0\nsx,sy,sz,lx,ly,lz\n2 0 0 0 2 0\n");
+    BOOST_REQUIRE_EQUAL(rs.size(), 3u);
+    BOOST_TEST(rs[0].ok);
+    BOOST_TEST(!rs[1].ok);
+    BOOST_TEST(rs[1].error == later);
+    BOOST_TEST(rs[2].ok);
+    // A second header after the first.
+    auto two = read_all_records("sx,sy,sz,lx,ly,lz\nsx,sy,sz,lx,ly,lz\n");
+    BOOST_REQUIRE_EQUAL(two.size(), 1u);
+    BOOST_TEST(two[0].error == later);
+    // After an error record (the first line was not a header).
+    auto err = read_all_records("x\nsx,sy,sz,lx,ly,lz\n");
+    BOOST_REQUIRE_EQUAL(err.size(), 2u);
+    BOOST_TEST(err[1].error == later);
+    // Not headers: wrong order, a wrong name, 9 names, a name with extra letters.
+    expect_error("sy,sx,sz,lx,ly,lz\n", "line 1: field 1 (sx) 'sy': not a number");
+    expect_error("sx,sy,sz,lx,ly,foo\n", "line 1: field 1 (sx) 'sx': not a number");
+    expect_error("sx,sy,sz,lx,ly,lz,cx,cy,cz\n", "line 1: expected 6 or 10 fields (sx sy sz lx ly lz [cx cy cz r]), got 9");
+    expect_error("sxx,sy,sz,lx,ly,lz\n", "line 1: field 1 (sx) 'sxx': not a number");
+    expect_error("s__x,sy,sz,lx,ly,lz\n", "line 1: field 1 (sx) 's__x': not a number");
+    BOOST_TEST(is_header_fields({"sx", "sy", "sz", "lx", "ly", "lz"}, 6));
+    BOOST_TEST(!is_header_fields({"sx", "sy", "sz", "lx", "ly", "lz"}, 5));
+    BOOST_TEST(!is_header_fields({"sx", "sy", "sz", "lx", "ly", "lz", "cx", "cy", "cz", "rr"}, 10));
+}
+
+// ----------------------------------------------------------- number modes
+
+BOOST_AUTO_TEST_CASE(reader_number_mode) {
+    const std::string line = "1.2299020657879887 0.1 -3 1/3 0x1.8p+1 2.5\n";
+    const Record e = only(read_all_records(line));
+    BOOST_TEST_REQUIRE(e.ok);
+    BOOST_TEST(!e.query.s[0].is_double());  // the exact decimal rational
+    BOOST_TEST(!e.query.s[1].is_double());
+    const Record d = only(read_all_records(line, NumberMode::binary64));
+    BOOST_TEST_REQUIRE(d.ok);
+    BOOST_TEST(is_double_query(d.query));
+    BOOST_TEST(d.query.s[0].as_double() == 1.2299020657879887);
+    BOOST_TEST(d.query.s[1].as_double() == 0.1);
+    BOOST_TEST(d.query.s[2].as_double() == -3.0);
+    BOOST_TEST(d.query.l[0].as_double() == 0x1.5555555555555p-2);  // 1/3 rounded to nearest
+    BOOST_TEST(d.query.l[1].as_double() == 3.0);
+    // The reader's mode is settable between records.
+    std::istringstream in(line + line);
+    RecordReader reader(in);
+    BOOST_TEST((reader.number_mode() == NumberMode::exact));
+    Record r;
+    BOOST_TEST(reader.next(r));
+    BOOST_TEST(!is_double_query(r.query));
+    reader.set_number_mode(NumberMode::binary64);
+    BOOST_TEST(reader.next(r));
+    BOOST_TEST(is_double_query(r.query));
+    // Overflow names the line, the field and the reason.
+    const Record o = only(read_all_records("1 2 3 4 5 6 7 8 9 1e309\n", NumberMode::binary64));
+    BOOST_TEST(!o.ok);
+    BOOST_TEST(o.error.find("line 1: field 10 (r) '1e309': the value overflows binary64") == 0u);
+    // In exact mode 1e309 is a valid (huge) radius.
+    BOOST_TEST(only(read_all_records("1 2 3 4 5 6 7 8 9 1e309\n")).ok);
+    // Syntax errors are the same in both modes.
+    expect_error("1 2 3 4 5 1.5x\n", "line 1: field 6 (lz) '1.5x': unexpected 'x' at position 4");
+    BOOST_TEST(only(read_all_records("1 2 3 4 5 1.5x\n", NumberMode::binary64)).error ==
+               "line 1: field 6 (lz) '1.5x': unexpected 'x' at position 4");
+    BOOST_TEST(record_from_fields({"0.1", "2", "3", "4", "5", "6"}, 1, NumberMode::binary64).query.s[0].is_double());
+}
+
+// ---------------------------------------------------------------- infinities
+
+BOOST_AUTO_TEST_CASE(infinity_text) {
+    BOOST_TEST(hex_double(HUGE_VAL) == "Infinity");
+    BOOST_TEST(hex_double(-HUGE_VAL) == "-Infinity");
+    BOOST_TEST(shortest_decimal(HUGE_VAL) == "Infinity");
+    BOOST_TEST(shortest_decimal(-HUGE_VAL) == "-Infinity");
+    BOOST_TEST(hex_double(DBL_MAX) == "0x1.fffffffffffffp+1023");  // finite extremes unchanged
+    BOOST_TEST(shortest_decimal(-DBL_MAX) == "-1.7976931348623157e+308");
+    Result r;
+    r.classification.status = Status::reflects;
+    r.n = {HUGE_VAL, -HUGE_VAL, 1.5};
+    BOOST_TEST(result_json(1, r, false) ==
+               "{\"line\":1,\"status\":\"reflects\",\"flags\":[],\"n\":[\"Infinity\",\"-Infinity\",\"0x1.8p+0\"],"
+               "\"n_decimal\":[\"Infinity\",\"-Infinity\",\"1.5\"]}");
+    CsvRow row;
+    append_result_cells(row, r, false);
+    BOOST_TEST(row.str().find("reflects,,Infinity,-Infinity,0x1.8p+0,Infinity,-Infinity,1.5,") == 0u);
 }

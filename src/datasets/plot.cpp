@@ -9,9 +9,22 @@
 // or inside the sphere (no seen arc; S drawn), L inside (no tangency
 // points), R <= 0 (no circle; the title says invalid), points far from the
 // sphere (drawn to scale: the sphere may be small).
+// Magnitudes: the drawing never computes with the raw coordinates.  All
+// inputs are first scaled by one power of two (exact) so the largest is in
+// [1, 2); the offsets from C are then scaled again by the power of two that
+// brings the largest of them (and R, rescaled directly from the input so a
+// tiny R does not underflow) to [1, 2).  Every later quantity is a bounded
+// function of those, so coordinates from 1e-300 to DBL_MAX, mixed, give
+// finite pixel coordinates; points that coincide at that scale are drawn on
+// top of each other, a sphere far below a pixel as a point.  A query with a
+// non-finite input (a coordinate beyond the double range, as `plot query
+// --S 1e400,...` gives) is refused: std::invalid_argument naming the field.
+// A certified N that rounds to infinity is not drawn (the title says so).
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <tuple>
 #include <vector>
 
@@ -32,11 +45,27 @@ V3 sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]
 double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 double norm(const V3& a) { return std::sqrt(dot(a, a)); }
 
+// Pixel coordinates are bounded by construction (see the file comment);
+// this clamp only keeps a pathological value from printing 300 digits or a
+// "nan": a non-finite value is a bug, reported by plot_query_svg.
+thread_local bool non_finite_seen = false;
+
 std::string num(double v) {
+    if (!std::isfinite(v)) {
+        non_finite_seen = true;
+        v = 0;
+    }
+    v = std::max(-1e7, std::min(1e7, v));
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.2f", v);
     return buf;
 }
+
+double max_abs(const V3& a) { return std::max({std::fabs(a[0]), std::fabs(a[1]), std::fabs(a[2])}); }
+
+V3 scaled(const V3& a, int e) { return {std::ldexp(a[0], e), std::ldexp(a[1], e), std::ldexp(a[2], e)}; }
+
+bool finite3(const V3& a) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
 
 std::string short_num(double v) {
     char buf[32];
@@ -73,8 +102,31 @@ std::string xml_escape(const std::string& s) {
 }
 
 std::string plot_query_svg(const DoubleQuery& q, const Result& r, int width, int height) {
-    const double R = q.radius;
-    const V3 ls = sub(q.l, q.center), ss = sub(q.s, q.center);
+    {
+        const double* f[10] = {&q.s[0], &q.s[1], &q.s[2], &q.l[0], &q.l[1], &q.l[2],
+                               &q.center[0], &q.center[1], &q.center[2], &q.radius};
+        for (int i = 0; i < 10; ++i)
+            if (!std::isfinite(*f[i]))
+                throw std::invalid_argument(std::string("cannot plot: input ") + input_field_names[i] +
+                                            " is not a finite double (beyond the double range?)");
+    }
+    const bool reflects = r.classification.status == Status::reflects;
+    const bool n_drawn = reflects && finite3(r.n);
+    // Exact power-of-two normalisation (file comment).
+    double m1 = std::max({max_abs(q.s), max_abs(q.l), max_abs(q.center), std::fabs(q.radius)});
+    if (n_drawn) m1 = std::max(m1, max_abs(r.n));
+    const int k1 = m1 > 0 ? std::ilogb(m1) : 0;
+    const V3 c1 = scaled(q.center, -k1);
+    V3 ls = sub(scaled(q.l, -k1), c1), ss = sub(scaled(q.s, -k1), c1);
+    V3 ns = n_drawn ? sub(scaled(r.n, -k1), c1) : V3{0, 0, 0};
+    // The second scale: the largest offset from C, or R (its exponent taken
+    // from the input, so a tiny R does not underflow at the first scale).
+    const double m2 = std::max({max_abs(ls), max_abs(ss), max_abs(ns)});
+    int k2 = m2 > 0 ? std::ilogb(m2) : INT_MIN;
+    if (q.radius != 0) k2 = std::max(k2, std::ilogb(q.radius) - k1);
+    if (k2 == INT_MIN) k2 = 0;  // every point at C and R = 0
+    ls = scaled(ls, -k2), ss = scaled(ss, -k2), ns = scaled(ns, -k2);
+    const double R = std::ldexp(q.radius, -k1 - k2);
     const double d = norm(ls);
     V3 e1 = d > 0 ? V3{ls[0] / d, ls[1] / d, ls[2] / d} : V3{1, 0, 0};
     V3 w = sub(ss, V3{dot(ss, e1) * e1[0], dot(ss, e1) * e1[1], dot(ss, e1) * e1[2]});
@@ -84,18 +136,16 @@ std::string plot_query_svg(const DoubleQuery& q, const Result& r, int width, int
     }
     const double wn = norm(w);
     const V3 e2{w[0] / wn, w[1] / wn, w[2] / wn};
-    auto proj = [&](const V3& x) {
-        V3 y = sub(x, q.center);
-        return P2{dot(y, e1), dot(y, e2)};
-    };
-    const P2 L2 = proj(q.l), S2 = proj(q.s), C2{0, 0};
-    const bool reflects = r.classification.status == Status::reflects;
-    const P2 N2 = reflects ? proj(r.n) : P2{0, 0};
+    auto proj = [&](const V3& y) { return P2{dot(y, e1), dot(y, e2)}; };
+    const P2 L2 = proj(ls), S2 = proj(ss), C2{0, 0};
+    const P2 N2 = n_drawn ? proj(ns) : P2{0, 0};
+    non_finite_seen = false;
 
     // View box: the circle, S, L (and N) with a margin; the legend strip on top.
     double xmin = -std::fabs(R), xmax = std::fabs(R), ymin = -std::fabs(R), ymax = std::fabs(R);
     for (P2 p : {L2, S2}) xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x), ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
-    double span = std::max({xmax - xmin, ymax - ymin, 1e-300});
+    double span = std::max(xmax - xmin, ymax - ymin);
+    if (!(span > 0)) span = 1;  // every point at C and R = 0
     xmin -= 0.12 * span, xmax += 0.12 * span, ymin -= 0.12 * span, ymax += 0.12 * span;
     const double top = 70;
     View v;
@@ -126,7 +176,7 @@ std::string plot_query_svg(const DoubleQuery& q, const Result& r, int width, int
         }
         auto farp = [&](P2 t) {
             double dx = t.x - L2.x, dy = t.y - L2.y, n = std::hypot(dx, dy);
-            return P2{t.x + far * dx / n, t.y + far * dy / n};
+            return n > 0 ? P2{t.x + far * dx / n, t.y + far * dy / n} : t;
         };
         path += " L" + pt(v, farp(Tm)) + " L" + pt(v, farp(Tp)) + " Z";
         o += "<path id=\"shadow\" d=\"" + path + "\" fill=\"#5d6d7e\" fill-opacity=\"0.35\" stroke=\"none\"/>\n";
@@ -171,7 +221,7 @@ std::string plot_query_svg(const DoubleQuery& q, const Result& r, int width, int
         o += std::string("<line id=\"") + id + "\" x1=\"" + num(a1.x) + "\" y1=\"" + num(a1.y) + "\" x2=\"" + num(b1.x) +
              "\" y2=\"" + num(b1.y) + "\" " + extra + "/>\n";
     };
-    if (reflects) {
+    if (n_drawn) {
         seg("normal", C2, P2{N2.x * 1.35, N2.y * 1.35}, "stroke=\"#1b4f72\" stroke-dasharray=\"2,4\"");
         seg("ray-LN", L2, N2, "stroke=\"#c0392b\" stroke-width=\"2.5\" marker-end=\"url(#arrow)\"");
         seg("ray-NS", N2, S2, "stroke=\"#c0392b\" stroke-width=\"2.5\" marker-end=\"url(#arrow)\"");
@@ -193,7 +243,8 @@ std::string plot_query_svg(const DoubleQuery& q, const Result& r, int width, int
     std::string flags;
     for (const auto& f : flag_names(r.classification.flags)) flags += (flags.empty() ? "" : ", ") + f;
     std::string title = std::string("status: ") + to_string(r.classification.status) + (flags.empty() ? "" : "   flags: " + flags);
-    if (reflects) title += "   N = (" + short_num(r.n[0]) + ", " + short_num(r.n[1]) + ", " + short_num(r.n[2]) + ")";
+    if (n_drawn) title += "   N = (" + short_num(r.n[0]) + ", " + short_num(r.n[1]) + ", " + short_num(r.n[2]) + ")";
+    else if (reflects) title += "   N beyond the double range (not drawn)";
     o += "<text id=\"title\" x=\"12\" y=\"24\" font-family=\"sans-serif\" font-size=\"16\">" + xml_escape(title) + "</text>\n";
     o += "<g font-family=\"sans-serif\" font-size=\"12\">"
          "<rect x=\"12\" y=\"38\" width=\"14\" height=\"14\" fill=\"#5d6d7e\" fill-opacity=\"0.35\"/>"
@@ -204,6 +255,7 @@ std::string plot_query_svg(const DoubleQuery& q, const Result& r, int width, int
          "<text x=\"394\" y=\"50\">tangency points (from L)</text>"
          "<text x=\"560\" y=\"50\">plane of C, S, L (to scale)</text></g>\n";
     o += "</svg>\n";
+    if (non_finite_seen) throw std::logic_error("plot query: a non-finite pixel coordinate (a bug: please report the query)");
     return o;
 }
 

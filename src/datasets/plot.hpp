@@ -28,7 +28,11 @@ namespace alhazen::datasets {
 /// Returns an SVG document (width x height pixels) of the cross-section of
 /// query `q` with its certified answer `r`: the circle, the shadow region,
 /// the lit and seen arcs, the rays L -> N -> S, N, the normal at N and the
-/// tangency points, with a title giving the status and flags.
+/// tangency points, with a title giving the status and flags.  Any finite
+/// query, whatever its magnitudes (1e-300 ... DBL_MAX, mixed), gives a valid
+/// SVG whose numbers are all finite (exact power-of-two normalisation).
+/// Throws std::invalid_argument naming the field when an input is not a
+/// finite double (e.g. beyond the double range).
 std::string plot_query_svg(const DoubleQuery& q, const Result& r, int width = 900, int height = 700);
 
 /// What a status map shows.
@@ -48,15 +52,22 @@ struct MapOptions {
 struct MapSummary {
     std::uint64_t cells = 0, reflects = 0, shadowed = 0, invalid = 0, misclassified = 0;
     std::uint64_t max_ulps = 0, exact_cells = 0;  ///< exact_cells: 0-ulp reflecting cells
+    std::uint64_t unrepresentable = 0;  ///< cells whose receiver is not a finite double (drawn white, not solved)
+    std::uint64_t failed = 0;           ///< cells whose solve failed (a batch error outcome)
 };
 
 /// Returns the SVG status map (and fills `summary`); default plane: through
 /// C, spanned by L-C and a perpendicular, when the caller sets origin/u/v so.
+/// Cells whose receiver is not a finite double are drawn white and counted
+/// (summary.unrepresentable), never solved; every number in the SVG is
+/// finite.  Throws std::invalid_argument when L, C, R, the plane or the
+/// extent is not finite (or the extent not positive).
 std::string plot_map_svg(const MapOptions& opt, MapSummary* summary = nullptr);
 
 /// Returns the default map plane for a light: origin C, u = (L-C)/|L-C|, v a
 /// unit vector orthogonal to u (in the z = const plane when possible), and
-/// half extents covering the sphere and the light with a margin.
+/// half extents covering the sphere and the light with a margin (at most
+/// DBL_MAX).  Throws std::invalid_argument when L, C or R is not finite.
 void default_map_plane(MapOptions& opt);
 
 /// Escapes & < > " ' for XML text and attribute values.

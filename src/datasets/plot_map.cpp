@@ -12,9 +12,19 @@
 // Cells are run-length merged per row (one <rect> per run).  The overlay
 // draws the sphere's section by the plane, the light's projection and, when
 // the plane contains C and L, the two tangent lines bounding the shadow.
+// Magnitudes: a receiver whose coordinates are not finite doubles (the plane
+// or extent reach beyond the double range) is not a query: its cell is drawn
+// white and counted as unrepresentable, never passed to the solver.  Lengths
+// are computed with an exact power-of-two prescaling (no overflow in |L-C|
+// up to DBL_MAX coordinates), and the overlay is computed in coordinates
+// scaled by one power of two, so pixel positions are finite for any finite
+// input.  A non-finite light, centre or radius (beyond the double range) is
+// refused: std::invalid_argument naming it.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <stdexcept>
 
 #include "datasets/plot.hpp"
 
@@ -58,7 +68,47 @@ std::string bucket_label(int b) {
     return std::to_string(1ULL << (b - 1)) + "-" + std::to_string((1ULL << b) - 1);
 }
 
+double max_abs(const V3& a) { return std::max({std::fabs(a[0]), std::fabs(a[1]), std::fabs(a[2])}); }
+
+V3 scaled(const V3& a, int e) { return {std::ldexp(a[0], e), std::ldexp(a[1], e), std::ldexp(a[2], e)}; }
+
+bool finite3(const V3& a) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
+
+// |a|, without overflow or underflow in the squares (exact 2^k prescaling).
+double length(const V3& a) {
+    const double m = max_abs(a);
+    if (!(m > 0) || !std::isfinite(m)) return m;
+    const int k = std::ilogb(m);
+    const V3 b = scaled(a, -k);
+    return std::ldexp(std::sqrt(dot(b, b)), k);
+}
+
+// Returns a / |a| (a != 0, finite).
+V3 unit(const V3& a) {
+    const double m = max_abs(a);
+    const V3 b = scaled(a, -std::ilogb(m));
+    const double n = std::sqrt(dot(b, b));
+    return {b[0] / n, b[1] / n, b[2] / n};
+}
+
+// L - C in coordinates scaled by 2^-k (no overflow), with k returned.
+V3 offset_scaled(const V3& l, const V3& c, int& k) {
+    const double m = std::max(max_abs(l), max_abs(c));
+    k = m > 0 ? std::ilogb(m) : 0;
+    return sub(scaled(l, -k), scaled(c, -k));
+}
+
+void require_finite_base(const DoubleQuery& b) {
+    const double* f[7] = {&b.l[0], &b.l[1], &b.l[2], &b.center[0], &b.center[1], &b.center[2], &b.radius};
+    for (int i = 0; i < 7; ++i)
+        if (!std::isfinite(*f[i]))
+            throw std::invalid_argument(std::string("cannot plot: input ") + input_field_names[i + 3] +
+                                        " is not a finite double (beyond the double range?)");
+}
+
 std::string num(double v) {
+    if (!std::isfinite(v)) v = 0;  // unreachable by construction (file comment)
+    v = std::max(-1e7, std::min(1e7, v));
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.2f", v);
     return buf;
@@ -68,33 +118,50 @@ std::string num(double v) {
 
 void default_map_plane(MapOptions& opt) {
     const DoubleQuery& b = opt.base;
-    V3 ls = sub(b.l, b.center);
-    double d = std::sqrt(dot(ls, ls));
+    require_finite_base(b);
+    int k = 0;
+    const V3 ls = offset_scaled(b.l, b.center, k);
+    const double d = std::ldexp(length(ls), k);  // may round to inf only above DBL_MAX
     opt.origin = b.center;
-    opt.u = d > 0 ? V3{ls[0] / d, ls[1] / d, ls[2] / d} : V3{1, 0, 0};
+    opt.u = max_abs(ls) > 0 ? unit(ls) : V3{1, 0, 0};
     V3 t = std::fabs(opt.u[2]) < 0.9 ? V3{0, 0, 1} : V3{1, 0, 0};
     // v = t x u normalised: orthogonal to u (and to z when u is not vertical).
     V3 v{t[1] * opt.u[2] - t[2] * opt.u[1], t[2] * opt.u[0] - t[0] * opt.u[2], t[0] * opt.u[1] - t[1] * opt.u[0]};
     double nv = std::sqrt(dot(v, v));
     opt.v = {v[0] / nv, v[1] / nv, v[2] / nv};
-    double ext = std::max(1.25 * d, 2.5 * std::fabs(b.radius));
+    double ext = std::min(std::numeric_limits<double>::max(), std::max(1.25 * d, 2.5 * std::fabs(b.radius)));
+    if (!(ext > 0)) ext = 1;  // L = C and R = 0
     opt.half_width = ext;
     opt.half_height = ext * 0.75;
 }
 
 std::string plot_map_svg(const MapOptions& opt, MapSummary* summary) {
     const int nx = std::max(1, opt.nx), ny = std::max(1, opt.ny), cp = std::max(1, opt.cell_pixels);
-    std::vector<DatasetRecord> cells(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
-    std::vector<Query> queries(cells.size());
+    require_finite_base(opt.base);
+    for (const V3* a : {&opt.origin, &opt.u, &opt.v})
+        if (!finite3(*a)) throw std::invalid_argument("cannot plot: the map plane (origin, u, v) is not finite");
+    if (!std::isfinite(opt.half_width) || !std::isfinite(opt.half_height) || !(opt.half_width > 0) ||
+        !(opt.half_height > 0))
+        throw std::invalid_argument("cannot plot: the map extent must be positive and finite");
+    const std::size_t ncells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+    // Cells whose receiver is a finite double become queries (index kept).
+    std::vector<DatasetRecord> cells;
+    std::vector<Query> queries;
+    std::vector<std::size_t> cell_of;
+    cells.reserve(ncells), queries.reserve(ncells), cell_of.reserve(ncells);
     for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
-            double x = -opt.half_width + (i + 0.5) * 2 * opt.half_width / nx;
-            double y = opt.half_height - (j + 0.5) * 2 * opt.half_height / ny;  // row 0 at the top
+            // x = hw (-1 + (2i+1)/nx): bounded by hw, no 2*hw overflow.
+            double x = opt.half_width * (-1.0 + (2.0 * i + 1.0) / nx);
+            double y = opt.half_height * (1.0 - (2.0 * j + 1.0) / ny);  // row 0 at the top
             DoubleQuery q = opt.base;
             for (int k = 0; k < 3; ++k) q.s[k] = opt.origin[k] + x * opt.u[k] + y * opt.v[k];
-            std::size_t idx = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
-            cells[idx].query = q;
-            queries[idx] = to_query(q);
+            if (!finite3(q.s)) continue;
+            DatasetRecord rec;
+            rec.query = q;
+            cells.push_back(rec);
+            queries.push_back(to_query(q));
+            cell_of.push_back(static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i));
         }
     SolveOptions so;
     so.want_enclosure = false;
@@ -103,11 +170,17 @@ std::string plot_map_svg(const MapOptions& opt, MapSummary* summary) {
     builtin_answers(opt.implementation, cells, impl, opt.threads);
 
     MapSummary sum;
-    std::vector<std::string> colour(cells.size());
-    for (std::size_t k = 0; k < cells.size(); ++k) {
-        const Status st = cert[k].classification.status;
-        const bool said_reflects = impl[k].kind == Answer::Kind::reflects;
-        ++sum.cells;
+    sum.cells = ncells;
+    sum.unrepresentable = ncells - cells.size();
+    std::vector<std::string> colour(ncells, "#ffffff");
+    for (std::size_t q = 0; q < cells.size(); ++q) {
+        const std::size_t k = cell_of[q];
+        const Status st = cert[q].classification.status;
+        const bool said_reflects = impl[q].kind == Answer::Kind::reflects;
+        if (!cert[q].error.empty()) {  // this cell's solve failed (batch outcome)
+            colour[k] = "#ff8c00", ++sum.failed;
+            continue;
+        }
         if (st == Status::reflects) {
             ++sum.reflects;
             if (!said_reflects) {
@@ -115,14 +188,14 @@ std::string plot_map_svg(const MapOptions& opt, MapSummary* summary) {
                 continue;
             }
             std::uint64_t e = 0;
-            for (int c = 0; c < 3; ++c) e = std::max(e, ulp_distance(impl[k].n[c], cert[k].n[c]));
+            for (int c = 0; c < 3; ++c) e = std::max(e, ulp_distance(impl[q].n[c], cert[q].n[c]));
             sum.max_ulps = std::max(sum.max_ulps, e);
             sum.exact_cells += e == 0;
             colour[k] = ramp_colour(bucket_of(e));
         } else {
             (st == Status::shadowed ? sum.shadowed : sum.invalid)++;
-            bool wrong = said_reflects || (impl[k].kind == Answer::Kind::shadowed && st != Status::shadowed) ||
-                         (impl[k].kind == Answer::Kind::invalid && st != Status::invalid);
+            bool wrong = said_reflects || (impl[q].kind == Answer::Kind::shadowed && st != Status::shadowed) ||
+                         (impl[q].kind == Answer::Kind::invalid && st != Status::invalid);
             if (wrong) ++sum.misclassified;
             colour[k] = said_reflects ? "#ff00ff" : wrong ? "#ff8c00" : st == Status::shadowed ? "#3b3b3b" : "#e0e0e0";
         }
@@ -153,24 +226,30 @@ std::string plot_map_svg(const MapOptions& opt, MapSummary* summary) {
         }
     }
     o += "</g>\n";
-    // Overlay: map coordinates -> pixels.
-    auto px = [&](double x, double y) {
-        return std::pair<double, double>{10 + (x + opt.half_width) / (2 * opt.half_width) * mw,
-                                         top + (opt.half_height - y) / (2 * opt.half_height) * mh};
-    };
+    // Overlay: map coordinates -> pixels, in coordinates scaled by 2^-ks
+    // (the largest magnitude involved in [1, 2)): no overflow anywhere.
     const DoubleQuery& b = opt.base;
-    V3 pc = sub(b.center, opt.origin);
+    const double mo = std::max({max_abs(b.center), max_abs(b.l), max_abs(opt.origin), std::fabs(b.radius),
+                                opt.half_width, opt.half_height});
+    const int ks = mo > 0 ? std::ilogb(mo) : 0;
+    const double hws = std::ldexp(opt.half_width, -ks), hhs = std::ldexp(opt.half_height, -ks);
+    auto px = [&](double x, double y) {
+        return std::pair<double, double>{10 + (x + hws) / (2 * hws) * mw, top + (hhs - y) / (2 * hhs) * mh};
+    };
+    const V3 origin_s = scaled(opt.origin, -ks);
+    V3 pc = sub(scaled(b.center, -ks), origin_s);
     double cx = dot(pc, opt.u), cy = dot(pc, opt.v);
     V3 off = sub(pc, V3{cx * opt.u[0] + cy * opt.v[0], cx * opt.u[1] + cy * opt.v[1], cx * opt.u[2] + cy * opt.v[2]});
-    double dist2 = dot(off, off), r2 = b.radius * b.radius;
+    const double rs = std::ldexp(b.radius, -ks);
+    double dist2 = dot(off, off), r2 = rs * rs;
     o += "<g id=\"overlay\" fill=\"none\">\n";
     if (b.radius > 0 && dist2 < r2) {
         auto c = px(cx, cy);
-        double rr = std::sqrt(r2 - dist2) / (2 * opt.half_width) * mw;
+        double rr = std::sqrt(r2 - dist2) / (2 * hws) * mw;
         o += "<circle id=\"sphere\" cx=\"" + num(c.first) + "\" cy=\"" + num(c.second) + "\" r=\"" + num(rr) +
              "\" stroke=\"#ffffff\" stroke-width=\"1.5\"/>\n";
     }
-    V3 pl = sub(b.l, opt.origin);
+    V3 pl = sub(scaled(b.l, -ks), origin_s);
     double lx = dot(pl, opt.u), ly = dot(pl, opt.v);
     auto lp = px(lx, ly);
     o += "<circle id=\"light\" cx=\"" + num(lp.first) + "\" cy=\"" + num(lp.second) +
@@ -213,8 +292,14 @@ std::string plot_map_svg(const MapOptions& opt, MapSummary* summary) {
     o += "<text x=\"" + std::to_string(lx0) + "\" y=\"" + std::to_string(y + 16) + "\">" + buf + "</text>\n";
     std::snprintf(buf, sizeof buf, "misclassified: %llu; max error: %s ulps",
                   static_cast<unsigned long long>(sum.misclassified),
-                  sum.max_ulps == UINT64_MAX ? "inf" : std::to_string(sum.max_ulps).c_str());
+                  sum.max_ulps == UINT64_MAX ? "non-finite" : std::to_string(sum.max_ulps).c_str());
     o += "<text id=\"summary\" x=\"" + std::to_string(lx0) + "\" y=\"" + std::to_string(y + 32) + "\">" + buf + "</text>\n";
+    if (sum.unrepresentable || sum.failed) {
+        std::snprintf(buf, sizeof buf, "%llu cells beyond the double range (white), %llu failed",
+                      static_cast<unsigned long long>(sum.unrepresentable), static_cast<unsigned long long>(sum.failed));
+        o += "<text id=\"unrepresentable\" x=\"" + std::to_string(lx0) + "\" y=\"" + std::to_string(y + 48) + "\">" + buf +
+             "</text>\n";
+    }
     o += "</g>\n</svg>\n";
     return o;
 }

@@ -10,6 +10,7 @@
 #include <fcntl.h>
 #include <limits.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -323,6 +324,29 @@ bool OutputFile::commit(std::string& error) {
     }
     kind_ = Kind::closed;
     return true;
+}
+
+PublishLock::PublishLock(const std::string& path) {
+    if (path.empty() || path == "-") return;
+    std::string target = path;
+    if (char* real = ::realpath(path.c_str(), nullptr)) {
+        target = real;
+        std::free(real);
+    }
+    int fd = ::open(dir_of(target).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) return;
+    int rc;
+    do rc = ::flock(fd, LOCK_EX);
+    while (rc != 0 && errno == EINTR);
+    if (rc != 0) {
+        ::close(fd);
+        return;
+    }
+    fd_ = fd;
+}
+
+PublishLock::~PublishLock() {
+    if (fd_ >= 0) ::close(fd_);  // closing releases the flock
 }
 
 bool write_output_file(const std::string& path, std::string_view text, std::string& error) {

@@ -97,6 +97,27 @@ private:
     int slot_ = -1;        // signal-cleanup slot of tmp_
 };
 
+/// An exclusive flock(2) on the directory holding a path's target (symlinks
+/// resolved; nothing for "-"), held for the object's lifetime.  Writers that
+/// publish several files together (generate: the data file, then its
+/// manifest) commit them under this lock, so two concurrent runs with the
+/// same output publish their pairs one after the other and the surviving
+/// data file and manifest always come from the same run.  It creates no
+/// file; a directory that cannot be locked leaves locked() false (the
+/// files are still each written atomically).
+class PublishLock {
+public:
+    explicit PublishLock(const std::string& path);
+    ~PublishLock();
+    PublishLock(const PublishLock&) = delete;
+    PublishLock& operator=(const PublishLock&) = delete;
+    /// Returns true when the lock is held.
+    bool locked() const noexcept { return fd_ >= 0; }
+
+private:
+    int fd_ = -1;
+};
+
 /// Returns true when `text` was written to `path` by OutputFile's rules
 /// (atomically for a regular file); otherwise false with `error` naming the
 /// path and the reason.

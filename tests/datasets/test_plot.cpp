@@ -5,12 +5,21 @@
 // consistent (N on the drawn circle, the rays meet at N, the tangency points
 // on the circle); the map's cells tile the grid row by row and its legend
 // and summary are present.
+// Magnitudes (issue 14, item 5): queries with coordinates near 1e300,
+// 1e-300, DBL_MAX and mixed give valid SVGs whose numbers all parse as
+// finite doubles and with no "nan"/"inf" text; an exact power-of-two scaling
+// of a query gives the same picture (the drawing normalises by powers of
+// two); a non-finite input is refused with std::invalid_argument naming the
+// field; the map with a light near 1e308 is drawn (not all cells invalid).
 #define BOOST_TEST_MODULE datasets_plot
 #include <boost/test/unit_test.hpp>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <cfloat>
 #include <cmath>
+#include <stdexcept>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -169,7 +178,168 @@ DoubleQuery dq(std::array<double, 3> s, std::array<double, 3> l) {
     return q;
 }
 
+// Every attribute value that starts like a number (or is a list of numbers,
+// as in points/paths) must parse as finite doubles; no "nan"/"inf" anywhere.
+void check_finite_numbers(const std::string& svg, const Doc& d) {
+    std::string lower = svg;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    BOOST_TEST(lower.find("nan") == std::string::npos, "SVG contains nan");
+    BOOST_TEST(lower.find("inf") == std::string::npos, "SVG contains inf");
+    int numbers = 0;
+    for (const Element* e : d.all)
+        for (const auto& [name, value] : e->attrs) {
+            if (name == "d" || name == "points" || name == "viewBox" || name == "x" || name == "y" || name == "cx" ||
+                name == "cy" || name == "r" || name == "x1" || name == "x2" || name == "y1" || name == "y2" ||
+                name == "width" || name == "height") {
+                std::string t = value;
+                for (char& c : t)
+                    if (c == 'M' || c == 'L' || c == 'Z' || c == 'z' || c == ',') c = ' ';
+                std::istringstream in(t);
+                std::string tok;
+                while (in >> tok) {
+                    char* end = nullptr;
+                    double v = std::strtod(tok.c_str(), &end);
+                    BOOST_TEST((end && *end == '\0'), name << "=\"" << value << "\": '" << tok << "' is not a number");
+                    BOOST_TEST(std::isfinite(v), name << ": " << tok);
+                    BOOST_TEST(std::fabs(v) <= 1e7, name << ": " << tok << " is far off the canvas");
+                    ++numbers;
+                }
+            }
+        }
+    BOOST_TEST(numbers > 10);
+}
+
+DoubleQuery scaled_query(const DoubleQuery& q, int k) {
+    DoubleQuery o = q;
+    for (int i = 0; i < 3; ++i) {
+        o.s[i] = std::ldexp(q.s[i], k);
+        o.l[i] = std::ldexp(q.l[i], k);
+        o.center[i] = std::ldexp(q.center[i], k);
+    }
+    o.radius = std::ldexp(q.radius, k);
+    return o;
+}
+
+DoubleQuery full(std::array<double, 3> s, std::array<double, 3> l, std::array<double, 3> c, double r) {
+    DoubleQuery q;
+    q.s = s, q.l = l, q.center = c, q.radius = r;
+    return q;
+}
+
 }  // namespace
+
+BOOST_AUTO_TEST_CASE(query_pictures_at_extreme_magnitudes_have_finite_numbers) {
+    const double M = DBL_MAX;
+    const std::vector<std::pair<const char*, DoubleQuery>> cases = {
+        {"huge 1e300", full({2e300, 0, 0}, {0, 2e300, 0}, {0, 0, 0}, 1e300)},
+        {"tiny 1e-300", full({2e-300, 0, 0}, {0, 2e-300, 0}, {0, 0, 0}, 1e-300)},
+        {"subnormal", full({4e-323, 0, 0}, {0, 4e-323, 0}, {0, 0, 0}, 2e-323)},
+        {"near DBL_MAX, offsets overflow", full({M, M / 2, 0}, {-M, M, 0}, {0, 0, 0}, 1e300)},
+        {"centre at -DBL_MAX, light at +DBL_MAX", full({M, -M, 0}, {M, M, M}, {-M, 0, 0}, M / 4)},
+        {"mixed: huge points, tiny sphere", full({1e300, 1e299, 0}, {-1e300, 3e299, 0}, {0, 0, 0}, 1e-300)},
+        {"mixed: tiny points, huge sphere (S, L inside)", full({1e-300, 0, 0}, {0, 1e-300, 0}, {0, 0, 0}, 1e300)},
+        {"mixed: sphere far away, points near it", full({1e300 + 1e290, 0, 0}, {1e300, 1e290, 0}, {1e300, 0, 0}, 1e285)},
+        {"everything at one point", full({1e-300, 0, 0}, {1e-300, 0, 0}, {1e-300, 0, 0}, 1e-300)},
+        {"all zero, R = 0", full({0, 0, 0}, {0, 0, 0}, {0, 0, 0}, 0)},
+    };
+    for (const auto& [name, q] : cases) {
+        BOOST_TEST_CONTEXT(name) {
+            Result r = solve(to_query(q), Path::certified);
+            std::string svg = plot_query_svg(q, r);
+            Doc d = parse_svg(svg);
+            check_finite_numbers(svg, d);
+            BOOST_TEST(d.by_id("title")->text.find(to_string(r.classification.status)) != std::string::npos);
+        }
+    }
+}
+
+BOOST_AUTO_TEST_CASE(power_of_two_scaling_gives_the_same_picture) {
+    // The hand-derived case S = (2,0,0), L = (0,2,0), C = 0, R = 1 reflects at
+    // N = (sqrt2/2, sqrt2/2, 0); scaled by 2^k it is the same geometry, and
+    // every drawn position must be the same pixel (the title's N differs).
+    const DoubleQuery base = full({2, 0, 0}, {0, 2, 0}, {0, 0, 0}, 1);
+    Doc d0 = parse_svg(plot_query_svg(base, solve(to_query(base), Path::certified)));
+    for (int k : {996, -996, 1020, -1020, 60}) {
+        BOOST_TEST_CONTEXT("2^" << k) {
+            DoubleQuery q = scaled_query(base, k);
+            Result r = solve(to_query(q), Path::certified);
+            BOOST_TEST_REQUIRE((r.classification.status == Status::reflects));
+            std::string svg = plot_query_svg(q, r);
+            Doc d = parse_svg(svg);
+            check_finite_numbers(svg, d);
+            for (const char* id : {"sphere", "N", "S", "L"}) {
+                const Element *a = d0.by_id(id), *b = d.by_id(id);
+                BOOST_TEST_REQUIRE((a && b), id);
+                BOOST_TEST(std::fabs(num(a, "cx") - num(b, "cx")) < 0.02, id);
+                BOOST_TEST(std::fabs(num(a, "cy") - num(b, "cy")) < 0.02, id);
+            }
+            BOOST_TEST(std::fabs(num(d0.by_id("sphere"), "r") - num(d.by_id("sphere"), "r")) < 0.02);
+        }
+    }
+}
+
+BOOST_AUTO_TEST_CASE(non_finite_inputs_are_refused_naming_the_field) {
+    const double inf = HUGE_VAL;
+    DoubleQuery q = full({2, 0, 0}, {0, 2, 0}, {0, 0, 0}, 1);
+    Result r = solve(to_query(q), Path::certified);
+    DoubleQuery bad = q;
+    bad.l[1] = inf;
+    try {
+        plot_query_svg(bad, r);
+        BOOST_ERROR("a non-finite light was drawn");
+    } catch (const std::invalid_argument& e) {
+        BOOST_TEST(std::string(e.what()).find("ly") != std::string::npos, e.what());
+    }
+    bad = q;
+    bad.radius = std::nan("");
+    BOOST_CHECK_THROW(plot_query_svg(bad, r), std::invalid_argument);
+    MapOptions mo;
+    mo.base.l = {inf, 0, 0};
+    BOOST_CHECK_THROW(default_map_plane(mo), std::invalid_argument);
+    mo.base.l = {3, 0, 0};
+    default_map_plane(mo);
+    mo.base.center = {0, -inf, 0};
+    BOOST_CHECK_THROW(plot_map_svg(mo), std::invalid_argument);
+}
+
+BOOST_AUTO_TEST_CASE(maps_near_the_double_range) {
+    struct Case {
+        const char* name;
+        std::array<double, 3> l, c;
+        double r;
+    };
+    const double M = DBL_MAX;
+    for (const Case& k : {Case{"light at 1e308", {1e308, 0, 0}, {0, 0, 0}, 1},
+                          Case{"light and centre at 1e308", {1e308, 1e308, 1e308}, {-1e308, 0, 0}, 1e300},
+                          Case{"light at DBL_MAX, centre at -DBL_MAX", {M, 0, 0}, {-M, 0, 0}, 1e308},
+                          Case{"tiny", {3e-300, 0, 0}, {0, 0, 0}, 1e-300}}) {
+        BOOST_TEST_CONTEXT(k.name) {
+            MapOptions mo;
+            mo.base.l = k.l, mo.base.center = k.c, mo.base.radius = k.r;
+            default_map_plane(mo);
+            mo.nx = 24, mo.ny = 18, mo.cell_pixels = 2;
+            MapSummary sum;
+            std::string svg = plot_map_svg(mo, &sum);
+            Doc d = parse_svg(svg);
+            check_finite_numbers(svg, d);
+            BOOST_TEST(sum.cells == 24u * 18u);
+            BOOST_TEST(sum.reflects + sum.shadowed + sum.invalid + sum.unrepresentable + sum.failed == sum.cells);
+            // Receivers on the grid are far outside the sphere (nx, ny even: no cell at the centre)
+            // except when the sphere is as large as the map: at least some cells are solved and reflect.
+            BOOST_TEST(sum.reflects > 0u);
+        }
+    }
+    // Light at 1e308, unit sphere at the origin: the map spans +-1.25e308, the sphere is far
+    // below a cell, so no receiver is inside it: no invalid cell (today's code: all invalid).
+    MapOptions mo;
+    mo.base.l = {1e308, 0, 0};
+    default_map_plane(mo);
+    mo.nx = 24, mo.ny = 18;
+    MapSummary sum;
+    plot_map_svg(mo, &sum);
+    BOOST_TEST(sum.invalid == 0u);
+    BOOST_TEST(sum.unrepresentable == 0u);
+}
 
 BOOST_AUTO_TEST_CASE(xml_checker_rejects_malformed) {
     Element e;
@@ -259,7 +429,9 @@ BOOST_AUTO_TEST_CASE(map_tiles_the_grid_and_has_a_legend) {
 }
 
 BOOST_AUTO_TEST_CASE(cli_writes_svg) {
-    const std::string out = std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp") + "/alhazen_test_plot.svg";
+    std::string tmpl = std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp") + "/alhazen_test_plot_XXXXXX";
+    BOOST_TEST_REQUIRE(::mkdtemp(tmpl.data()) != nullptr);
+    const std::string out = tmpl + "/plot.svg";
     int rc = std::system((std::string(ALHAZEN_CLI_PATH) + " plot query --S=-2,1,0 --L 1,1,1 --output " + out).c_str());
     BOOST_TEST_REQUIRE(WEXITSTATUS(rc) == 0);
     std::ifstream f(out);
@@ -274,4 +446,5 @@ BOOST_AUTO_TEST_CASE(cli_writes_svg) {
     rc = std::system((std::string(ALHAZEN_CLI_PATH) + " plot sideways > /dev/null 2>&1").c_str());
     BOOST_TEST(WEXITSTATUS(rc) == 2);
     std::remove(out.c_str());
+    ::rmdir(tmpl.c_str());
 }

@@ -1,0 +1,427 @@
+// Outputs never replace what they should write through (issue 14, items 1
+// and 2; docs/hardening.md, "Outputs" and "Concurrent writers").
+//
+// Everything happens inside a fresh mkdtemp directory: the character device
+// nodes are made there with mknod (1,3 = a null device, 1,7 = a full
+// device), the FIFO with mkfifo, the symlinks point inside it.  No output
+// ever names a real /dev path or anything outside the directory.  Device
+// nodes need root (CI runs as root); without it those cases are reported
+// and skipped, the others still run.
+//
+// Checked, for the formats::OutputFile API and for `alhazen generate
+// --output X` / `--manifest X`:
+//   - a device node stays a character device and gets the bytes (null);
+//   - the full device gives a reported error (commit false / exit 1) that
+//     names the path and strerror(ENOSPC);
+//   - a FIFO stays a FIFO and its reader gets exactly the bytes;
+//   - a symlink stays a symlink (same link text) and what it points to gets
+//     the content (a regular file replaced atomically, a device written
+//     through);
+//   - a directory target, a missing directory and a dangling link are
+//     errors naming the path, and nothing is created;
+//   - a regular file is replaced atomically: the new content, the old mode,
+//     no temporary left; abort and the destructor leave the old file and no
+//     temporary;
+//   - two concurrent generate runs (different seeds) to the same --output
+//     leave exactly one run's complete output and the manifest of that same
+//     run (`alhazen verify --check-manifest` passes).
+#define BOOST_TEST_MODULE hardening_outputs
+#include <boost/test/unit_test.hpp>
+
+#include <dirent.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "formats/output_file.hpp"
+#include "hardening/process.hpp"
+
+using namespace alhazen_test;
+using alhazen::formats::OutputFile;
+
+namespace {
+
+mode_t file_type(const std::string& p) {
+    struct stat st;
+    return ::lstat(p.c_str(), &st) == 0 ? (st.st_mode & S_IFMT) : 0;
+}
+
+mode_t file_mode(const std::string& p) {
+    struct stat st;
+    return ::lstat(p.c_str(), &st) == 0 ? (st.st_mode & 07777) : 0;
+}
+
+std::string link_text(const std::string& p) {
+    char buf[4096];
+    ssize_t n = ::readlink(p.c_str(), buf, sizeof buf);
+    return n < 0 ? std::string() : std::string(buf, static_cast<std::size_t>(n));
+}
+
+// Names in the directory other than those listed (temporaries left behind).
+std::vector<std::string> extra_entries(const std::string& dir, const std::vector<std::string>& known) {
+    std::vector<std::string> extra;
+    if (DIR* d = ::opendir(dir.c_str())) {
+        while (dirent* e = ::readdir(d)) {
+            std::string n = e->d_name;
+            if (n == "." || n == "..") continue;
+            bool k = false;
+            for (const auto& x : known) k = k || x == n;
+            if (!k) extra.push_back(n);
+        }
+        ::closedir(d);
+    }
+    return extra;
+}
+
+bool is_root_able_to_mknod(const TempDir& dir) {
+    std::string probe = dir.file("probe_node");
+    if (::mknod(probe.c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0) return false;
+    ::unlink(probe.c_str());
+    return true;
+}
+
+// Makes dir/name a character device (1, minor); false when not permitted.
+bool make_char_device(const TempDir& dir, const std::string& name, unsigned minor) {
+    return ::mknod(dir.file(name).c_str(), S_IFCHR | 0666, makedev(1, minor)) == 0;
+}
+
+// A reader of a FIFO on its own thread: opens it (blocking until a writer
+// comes), reads to EOF.
+struct FifoReader {
+    std::string got;
+    std::thread th;
+    explicit FifoReader(const std::string& path) {
+        th = std::thread([this, path] {
+            int fd = ::open(path.c_str(), O_RDONLY);
+            if (fd < 0) return;
+            char buf[65536];
+            ssize_t n;
+            while ((n = ::read(fd, buf, sizeof buf)) > 0) got.append(buf, static_cast<std::size_t>(n));
+            ::close(fd);
+        });
+    }
+    void join() {
+        if (th.joinable()) th.join();
+    }
+    ~FifoReader() { join(); }
+};
+
+bool api_write(const std::string& path, const std::string& text, std::string& err) {
+    OutputFile f;
+    if (!f.open(path, err)) return false;
+    BOOST_TEST(f.write(text));
+    return f.commit(err);
+}
+
+std::vector<std::string> gen(const std::string& seed, const std::string& count, std::vector<std::string> extra) {
+    std::vector<std::string> a = {ALHAZEN_CLI_PATH, "generate", "--seed", seed, "--count", count,
+                                  "--families", "generic", "--threads", "1", "--no-progress"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+}
+
+// Runs a generate whose output goes to a FIFO; the FIFO is read on a
+// thread.  Returns the process result and what the reader got.
+ProcessResult run_with_fifo_reader(const std::vector<std::string>& argv, const std::string& fifo, const TempDir& dir,
+                                   std::string& got) {
+    FifoReader reader(fifo);
+    ProcessResult r = run_process(argv, "", dir, 120);
+    if (r.timed_out) {
+        // Unblock a reader still waiting for a writer.
+        int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+        if (fd >= 0) ::close(fd);
+    }
+    reader.join();
+    got = reader.got;
+    return r;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- the API
+
+BOOST_AUTO_TEST_CASE(api_regular_file_new_and_replaced) {
+    TempDir dir("outputs");
+    const std::string p = dir.file("out.txt");
+    std::string err;
+    BOOST_TEST(api_write(p, "first\n", err), err);
+    BOOST_TEST(slurp_file(p) == "first\n");
+    BOOST_TEST(file_type(p) == S_IFREG);
+    ::chmod(p.c_str(), 0640);
+    BOOST_TEST(api_write(p, "second, longer content\n", err), err);
+    BOOST_TEST(slurp_file(p) == "second, longer content\n");
+    BOOST_TEST(file_mode(p) == 0640u, "a replaced file keeps its mode");
+    BOOST_TEST(extra_entries(dir.path, {"out.txt"}).empty(), "temporary left behind");
+}
+
+BOOST_AUTO_TEST_CASE(api_temporary_is_unique_hidden_and_beside_the_target) {
+    TempDir dir("outputs");
+    const std::string p = dir.file("data.jsonl");
+    OutputFile a, b;
+    std::string err;
+    BOOST_REQUIRE(a.open(p, err));
+    BOOST_REQUIRE(b.open(p, err));
+    BOOST_TEST((a.kind() == OutputFile::Kind::atomic_replace));
+    BOOST_TEST(a.temporary() != b.temporary());
+    for (const auto* f : {&a, &b}) {
+        const std::string& t = f->temporary();
+        BOOST_TEST(t.rfind(dir.path + "/.data.jsonl.", 0) == 0, t);
+        BOOST_TEST(t.size() > 4);
+        BOOST_TEST(t.compare(t.size() - 4, 4, ".tmp") == 0, t);
+        BOOST_TEST(file_type(t) == S_IFREG);
+    }
+    BOOST_TEST(!file_exists(p), "nothing is published before commit");
+    a.write("from a\n");
+    b.write("from b\n");
+    BOOST_TEST(a.commit(err), err);
+    BOOST_TEST(slurp_file(p) == "from a\n");
+    BOOST_TEST(b.commit(err), err);
+    BOOST_TEST(slurp_file(p) == "from b\n", "the last complete commit wins");
+    BOOST_TEST(extra_entries(dir.path, {"data.jsonl"}).empty());
+}
+
+BOOST_AUTO_TEST_CASE(api_abort_and_destructor_leave_the_old_file) {
+    TempDir dir("outputs");
+    const std::string p = dir.file("keep.txt");
+    write_file(p, "old\n");
+    std::string err;
+    {
+        OutputFile f;
+        BOOST_REQUIRE(f.open(p, err));
+        f.write("partial");
+        f.abort();
+        f.abort();  // idempotent
+    }
+    {
+        OutputFile f;
+        BOOST_REQUIRE(f.open(p, err));
+        f.write("partial");
+    }  // destructor
+    {
+        OutputFile f;
+        BOOST_REQUIRE(f.open(p, err));
+        OutputFile g(std::move(f));  // the moved-to object owns the temporary
+        g.write("moved");
+    }
+    BOOST_TEST(slurp_file(p) == "old\n");
+    BOOST_TEST(extra_entries(dir.path, {"keep.txt"}).empty(), "temporary left behind");
+}
+
+BOOST_AUTO_TEST_CASE(api_directory_missing_directory_and_dangling_link_are_errors) {
+    TempDir dir("outputs");
+    ::mkdir(dir.file("d").c_str(), 0755);
+    ::symlink("nowhere", dir.file("dangling").c_str());
+    ::symlink("d", dir.file("link_to_dir").c_str());
+    for (const std::string name : {"d", "link_to_dir", "missing/out.txt", "dangling"}) {
+        BOOST_TEST_CONTEXT(name) {
+            const std::string p = dir.file(name);
+            OutputFile f;
+            std::string err;
+            BOOST_TEST(!f.open(p, err));
+            BOOST_TEST(err.find(p) != std::string::npos, "error does not name the path: " << err);
+        }
+    }
+    std::string err;
+    OutputFile f;
+    BOOST_TEST(!f.open(dir.file("d"), err));
+    BOOST_TEST(err.find("directory") != std::string::npos, err);
+    BOOST_TEST(file_type(dir.file("d")) == S_IFDIR);
+    BOOST_TEST(link_text(dir.file("dangling")) == "nowhere");
+    BOOST_TEST(!file_exists(dir.file("nowhere")), "a dangling link's target must not be created");
+    BOOST_TEST(extra_entries(dir.path, {"d", "dangling", "link_to_dir"}).empty());
+    BOOST_TEST(extra_entries(dir.file("d"), {}).empty());
+}
+
+BOOST_AUTO_TEST_CASE(api_symlink_to_regular_file_stays_a_link) {
+    TempDir dir("outputs");
+    write_file(dir.file("real.txt"), "old\n");
+    BOOST_REQUIRE(::symlink("real.txt", dir.file("link").c_str()) == 0);
+    std::string err;
+    BOOST_TEST(api_write(dir.file("link"), "through the link\n", err), err);
+    BOOST_TEST(file_type(dir.file("link")) == S_IFLNK);
+    BOOST_TEST(link_text(dir.file("link")) == "real.txt");
+    BOOST_TEST(slurp_file(dir.file("real.txt")) == "through the link\n");
+    BOOST_TEST(extra_entries(dir.path, {"real.txt", "link"}).empty());
+}
+
+BOOST_AUTO_TEST_CASE(api_fifo_stays_a_fifo_and_the_reader_gets_the_bytes) {
+    TempDir dir("outputs");
+    const std::string p = dir.file("fifo");
+    BOOST_REQUIRE(::mkfifo(p.c_str(), 0600) == 0);
+    std::string text;
+    for (int i = 0; i < 20000; ++i) text += "line " + std::to_string(i) + "\n";  // > a pipe buffer
+    FifoReader reader(p);
+    std::string err;
+    OutputFile f;
+    BOOST_REQUIRE(f.open(p, err));
+    BOOST_TEST((f.kind() == OutputFile::Kind::write_through));
+    BOOST_TEST(f.write(text));
+    BOOST_TEST(f.commit(err), err);
+    reader.join();
+    BOOST_TEST(reader.got == text);
+    BOOST_TEST(file_type(p) == S_IFIFO);
+    BOOST_TEST(extra_entries(dir.path, {"fifo"}).empty());
+}
+
+BOOST_AUTO_TEST_CASE(api_device_nodes) {
+    TempDir dir("outputs");
+    if (!is_root_able_to_mknod(dir)) {
+        BOOST_TEST_MESSAGE("mknod not permitted (not root): device-node cases skipped");
+        return;
+    }
+    BOOST_REQUIRE(make_char_device(dir, "null", 3));
+    BOOST_REQUIRE(make_char_device(dir, "full", 7));
+    BOOST_REQUIRE(::symlink("null", dir.file("link_to_null").c_str()) == 0);
+    std::string err;
+    {
+        OutputFile f;
+        BOOST_REQUIRE(f.open(dir.file("null"), err));
+        BOOST_TEST((f.kind() == OutputFile::Kind::write_through));
+        BOOST_TEST(f.write(std::string(3 << 20, 'x')));
+        BOOST_TEST(f.commit(err), err);
+    }
+    BOOST_TEST(api_write(dir.file("link_to_null"), "via link\n", err), err);
+    {
+        OutputFile f;
+        BOOST_REQUIRE(f.open(dir.file("full"), err));
+        f.write("does not fit\n");
+        BOOST_TEST(!f.commit(err));
+        BOOST_TEST(err.find(dir.file("full")) != std::string::npos, err);
+        BOOST_TEST(err.find(std::strerror(ENOSPC)) != std::string::npos, err);
+    }
+    BOOST_TEST(file_type(dir.file("null")) == S_IFCHR);
+    BOOST_TEST(file_type(dir.file("full")) == S_IFCHR);
+    BOOST_TEST(file_type(dir.file("link_to_null")) == S_IFLNK);
+    BOOST_TEST(link_text(dir.file("link_to_null")) == "null");
+    BOOST_TEST(extra_entries(dir.path, {"null", "full", "link_to_null"}).empty());
+}
+
+BOOST_AUTO_TEST_CASE(api_standard_output) {
+    OutputFile f;
+    std::string err;
+    BOOST_REQUIRE(f.open("-", err));
+    BOOST_TEST((f.kind() == OutputFile::Kind::standard_output));
+    BOOST_TEST(f.stream() == stdout);
+    BOOST_TEST(f.commit(err), err);
+    BOOST_TEST(std::fputs("", stdout) >= 0, "standard output must stay open after commit");
+}
+
+// ---------------------------------------------------------------- the CLI
+
+BOOST_AUTO_TEST_CASE(cli_generate_to_special_files) {
+    TempDir dir("outputs");
+    const bool nodes = is_root_able_to_mknod(dir);
+    if (!nodes) BOOST_TEST_MESSAGE("mknod not permitted (not root): device-node cases skipped");
+    if (nodes) {
+        BOOST_REQUIRE(make_char_device(dir, "null", 3));
+        BOOST_REQUIRE(make_char_device(dir, "full", 7));
+        BOOST_REQUIRE(::symlink("null", dir.file("link_to_null").c_str()) == 0);
+    }
+    BOOST_REQUIRE(::mkfifo(dir.file("fifo").c_str(), 0600) == 0);
+    write_file(dir.file("real.jsonl"), "old\n");
+    BOOST_REQUIRE(::symlink("real.jsonl", dir.file("link_to_real").c_str()) == 0);
+    ::mkdir(dir.file("d").c_str(), 0755);
+
+    // The reference: the same run to a regular file.
+    ProcessResult ref = run_process(gen("7", "5", {"--output", dir.file("ref.jsonl")}), "", dir, 120);
+    BOOST_REQUIRE(ref.exited && ref.code == 0);
+    const std::string expected = slurp_file(dir.file("ref.jsonl"));
+    BOOST_REQUIRE(!expected.empty());
+
+    if (nodes) {
+        ProcessResult r = run_process(gen("7", "5", {"--output", dir.file("null"), "--manifest", dir.file("null")}),
+                                      "", dir, 120);
+        BOOST_TEST((r.exited && r.code == 0), describe(r) << " " << r.err);
+        r = run_process(gen("7", "5", {"--output", dir.file("link_to_null")}), "", dir, 120);
+        BOOST_TEST((r.exited && r.code == 0), describe(r) << " " << r.err);
+        r = run_process(gen("7", "5", {"--output", dir.file("full")}), "", dir, 120);
+        BOOST_TEST((r.exited && r.code == 1), "--output full: " << describe(r));
+        BOOST_TEST(r.err.find(dir.file("full")) != std::string::npos, r.err);
+        r = run_process(gen("7", "5", {"--output", dir.file("ok.jsonl"), "--manifest", dir.file("full")}), "", dir, 120);
+        BOOST_TEST((r.exited && r.code == 1), "--manifest full: " << describe(r));
+        BOOST_TEST(r.err.find(dir.file("full")) != std::string::npos, r.err);
+        r = run_process(gen("7", "5", {"--manifest", dir.file("full")}), "", dir, 120);  // data to stdout
+        BOOST_TEST((r.exited && r.code == 1), "stdout + --manifest full: " << describe(r));
+        BOOST_TEST(file_type(dir.file("null")) == S_IFCHR);
+        BOOST_TEST(file_type(dir.file("full")) == S_IFCHR);
+        BOOST_TEST(file_type(dir.file("link_to_null")) == S_IFLNK);
+        BOOST_TEST(link_text(dir.file("link_to_null")) == "null");
+    }
+    {
+        std::string got;
+        ProcessResult r = run_with_fifo_reader(gen("7", "5", {"--output", dir.file("fifo"), "--manifest",
+                                                              dir.file("fifo.manifest.json")}),
+                                               dir.file("fifo"), dir, got);
+        BOOST_TEST((r.exited && r.code == 0), describe(r) << " " << r.err);
+        BOOST_TEST(got == expected, "the FIFO's reader did not get the dataset");
+        BOOST_TEST(file_type(dir.file("fifo")) == S_IFIFO);
+        std::string mgot;
+        r = run_with_fifo_reader(gen("7", "5", {"--output", dir.file("m.jsonl"), "--manifest", dir.file("fifo")}),
+                                 dir.file("fifo"), dir, mgot);
+        BOOST_TEST((r.exited && r.code == 0), describe(r) << " " << r.err);
+        BOOST_TEST(mgot.find("\"checksum\"") != std::string::npos, "the FIFO's reader did not get the manifest");
+        BOOST_TEST(file_type(dir.file("fifo")) == S_IFIFO);
+    }
+    {
+        ProcessResult r = run_process(gen("7", "5", {"--output", dir.file("link_to_real")}), "", dir, 120);
+        BOOST_TEST((r.exited && r.code == 0), describe(r) << " " << r.err);
+        BOOST_TEST(file_type(dir.file("link_to_real")) == S_IFLNK);
+        BOOST_TEST(link_text(dir.file("link_to_real")) == "real.jsonl");
+        BOOST_TEST(slurp_file(dir.file("real.jsonl")) == expected);
+    }
+    {
+        ProcessResult r = run_process(gen("7", "5", {"--output", dir.file("d")}), "", dir, 120);
+        BOOST_TEST((r.exited && r.code == 1), "--output DIR: " << describe(r));
+        BOOST_TEST(r.err.find(dir.file("d")) != std::string::npos, r.err);
+        BOOST_TEST(r.err.find("directory") != std::string::npos, r.err);
+        BOOST_TEST(file_type(dir.file("d")) == S_IFDIR);
+        r = run_process(gen("7", "5", {"--output", dir.file("ok2.jsonl"), "--manifest", dir.file("d")}), "", dir, 120);
+        BOOST_TEST((r.exited && r.code == 1), "--manifest DIR: " << describe(r));
+        BOOST_TEST(r.err.find(dir.file("d")) != std::string::npos, r.err);
+        BOOST_TEST(extra_entries(dir.file("d"), {}).empty());
+    }
+    // No temporaries anywhere.
+    for (const auto& n : extra_entries(dir.path, {}))
+        BOOST_TEST((n.empty() || n[0] != '.'), "temporary left behind: " << n);
+}
+
+BOOST_AUTO_TEST_CASE(cli_concurrent_generate_publishes_one_complete_run) {
+    TempDir dir("outputs");
+    const std::string count = "20000";  // about a second per run: the two overlap
+    const std::string ref1 = dir.file("ref1.jsonl"), ref2 = dir.file("ref2.jsonl");
+    ProcessResult r1 = run_process(gen("1", count, {"--output", ref1}), "", dir, 300);
+    ProcessResult r2 = run_process(gen("2", count, {"--output", ref2}), "", dir, 300);
+    BOOST_REQUIRE((r1.exited && r1.code == 0 && r2.exited && r2.code == 0));
+    const std::string a = slurp_file(ref1), b = slurp_file(ref2);
+    BOOST_REQUIRE(a != b);
+    for (int round = 0; round < 3; ++round) {
+        BOOST_TEST_CONTEXT("round " << round) {
+            const std::string out = dir.file("shared.jsonl");
+            ::unlink(out.c_str());
+            pid_t p1 = spawn(gen("1", count, {"--output", out}), "", dir.file("o1"), dir.file("e1"));
+            pid_t p2 = spawn(gen("2", count, {"--output", out}), "", dir.file("o2"), dir.file("e2"));
+            BOOST_REQUIRE((p1 > 0 && p2 > 0));
+            ProcessResult w1, w2;
+            wait_with_deadline(p1, 300, w1);
+            wait_with_deadline(p2, 300, w2);
+            BOOST_TEST((w1.exited && w1.code == 0), describe(w1) << " " << slurp_file(dir.file("e1")));
+            BOOST_TEST((w2.exited && w2.code == 0), describe(w2) << " " << slurp_file(dir.file("e2")));
+            const std::string got = slurp_file(out);
+            BOOST_TEST((got == a || got == b), "the published file is neither run's complete output ("
+                                                   << got.size() << " bytes)");
+            ProcessResult v = run_process({ALHAZEN_CLI_PATH, "verify", "--check-manifest", out + ".manifest.json"}, "",
+                                          dir, 120);
+            BOOST_TEST((v.exited && v.code == 0), "the manifest does not match the data: " << describe(v) << "\n"
+                                                                                            << v.out << v.err);
+            for (const auto& n : extra_entries(dir.path, {}))
+                BOOST_TEST((n.empty() || n[0] != '.'), "temporary left behind: " << n);
+        }
+    }
+}

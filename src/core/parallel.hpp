@@ -11,7 +11,10 @@
 // item in the calling thread; a worker thread that cannot start
 // (std::system_error or std::bad_alloc from std::thread) means fewer
 // workers — with none started the calling thread does all the work — never
-// std::terminate.  An exception that escapes body is caught in its worker;
+// std::terminate: the process is then at a resource limit, so of the k
+// threads that did start only k - k/2 work (the others end before any work
+// begins and give their stacks back, leaving the work room for its memory).
+// An exception that escapes body is caught in its worker;
 // the other items still run, and after every worker has joined the
 // exception of the smallest failing index is rethrown (the same exception
 // for any thread count).  Bodies that want per-item outcomes (solve_batch's
@@ -47,10 +50,11 @@ std::string failure_reason();
 
 namespace detail {
 
-/// Runs fn(ctx, w) for w in [0, workers): w = 0 in the calling thread, the
-/// others on threads it starts; returns after all have returned, guaranteed
-/// to return the number of workers that ran (>= 1; fewer than `workers` when
-/// a thread could not start or the test hook refused it).  fn must not throw.
+/// Runs fn(ctx, w) for w in [0, r): w = 0 in the calling thread, the others
+/// on threads it starts; returns r, guaranteed 1 <= r <= max(workers, 1), after
+/// all have returned: r = workers when every thread started, else 1 + k - k/2
+/// when only k of them started (a start failed, or the test hook refused
+/// it).  fn must not throw.
 unsigned run_workers(unsigned workers, void (*fn)(void*, unsigned), void* ctx) noexcept;
 
 /// Runs fn(ctx) on a thread of its own while the caller runs fg(ctx),
@@ -58,10 +62,10 @@ unsigned run_workers(unsigned workers, void (*fn)(void*, unsigned), void* ctx) n
 /// cannot start, the caller runs fn then fg.  Neither may throw.
 void run_beside(void (*fn)(void*), void (*fg)(void*), void* ctx) noexcept;
 
-/// Test hook (tests/hardening/test_pool.cpp): the number of additional
-/// threads one run_workers / run_beside call may start before a start
-/// "fails" exactly as a failing std::thread constructor does (same catch,
-/// same fallback).  Default and reset value: unlimited (~0u).
+/// Test hook (tests/hardening/test_pool.cpp): the number k of threads one
+/// run_workers / run_beside call may start before a start "fails" exactly
+/// as a failing std::thread constructor does (same catch, same fallback:
+/// 1 + k - k/2 workers run).  Default and reset value: unlimited (~0u).
 void set_thread_start_limit(unsigned extra_threads) noexcept;
 unsigned thread_start_limit() noexcept;
 

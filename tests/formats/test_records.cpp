@@ -1,15 +1,25 @@
 // Tests of the record reader and the JSON Lines / CSV writers
 // (src/formats/*.cpp, docs/cli.md).  Expected texts are written out by hand
-// from the documented format.
+// from the documented format; the CSV header and number-mode cases by hand;
+// the infinity output is read back by python3's json/csv/float (an
+// independent reader) in a mkdtemp directory.
 #define BOOST_TEST_MODULE records
 #include <boost/test/unit_test.hpp>
 
+#include <stdio.h>
+#include <stdlib.h>
+
 #include <cfloat>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "alhazen/alhazen.hpp"
 #include "formats/records.hpp"
 
 using namespace alhazen;
@@ -372,4 +382,119 @@ BOOST_AUTO_TEST_CASE(infinity_text) {
     CsvRow row;
     append_result_cells(row, r, false);
     BOOST_TEST(row.str().find("reflects,,Infinity,-Infinity,0x1.8p+0,Infinity,-Infinity,1.5,") == 0u);
+}
+
+namespace {
+
+// A query whose reflection point lies beyond the binary64 range (by hand).
+// A visible N has N_x - C_x <= max(S_x - C_x, L_x - C_x) (in the plane of
+// S-C and L-C, a direction of larger x than both would be hidden from one
+// of them), so binary64 inputs never give an infinite N; exact-mode inputs
+// beyond DBL_MAX do: C = 0, R = 10^350, S = (2 10^350, 0, 0), L = (0, 2
+// 10^350, 0) reflect at N = R (sqrt(2)/2, sqrt(2)/2, 0) ~ 7.07e349, so N_x
+// and N_y round to +infinity and N_z = 0 exactly; `sign` = -1 mirrors S and
+// L through C (N_x = N_y = -infinity).
+Query overflowing_query(double sign) {
+    auto num = [](const std::string& t) {
+        NumberParse p = parse_number(t);
+        BOOST_REQUIRE(p.ok);
+        return p.value;
+    };
+    const std::string m = sign < 0 ? "-" : "";
+    Query q;
+    q.s = {num(m + "2e350"), Number(0.0), Number(0.0)};
+    q.l = {Number(0.0), num(m + "2e350"), Number(0.0)};
+    q.center = {Number(0.0), Number(0.0), Number(0.0)};
+    q.radius = num("1e350");
+    return q;
+}
+
+bool python3_available() { return std::system("python3 -c 1 >/dev/null 2>&1") == 0; }
+
+std::string run_capture(const std::string& cmd) {
+    std::string out;
+    if (FILE* f = ::popen(cmd.c_str(), "r")) {
+        char buf[512];
+        std::size_t n;
+        while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) out.append(buf, n);
+        ::pclose(f);
+    }
+    return out;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(overflowing_n_is_written_as_infinity_and_reads_back) {
+    for (double sign : {1.0, -1.0}) {
+        const Query q = overflowing_query(sign);
+        const Result e = solve_exact(q);
+        BOOST_TEST_REQUIRE(static_cast<int>(e.classification.status) == static_cast<int>(Status::reflects));
+        BOOST_TEST(std::isinf(e.n[0]));
+        BOOST_TEST(std::isinf(e.n[1]));
+        BOOST_TEST(std::signbit(e.n[0]) == (sign < 0));
+        BOOST_TEST(e.n[2] == 0.0);
+        BOOST_TEST(!e.n_exact);
+        // The enclosure keeps finite exact bounds: exact numbers that overflow binary64.
+        for (const std::string& t : {e.enclosure[0].lo, e.enclosure[0].hi}) {
+            BOOST_TEST_INFO("endpoint " << t);
+            BOOST_TEST(parse_number(t).ok);
+            BOOST_TEST(parse_number(t, NumberMode::binary64).error.find("the value overflows binary64") == 0u);
+        }
+        BOOST_TEST(e.enclosure[2].lo == "0");
+        // The certified path agrees (non-binary64 inputs: the exact path).
+        const Result c = solve_certified(q);
+        BOOST_TEST(std::memcmp(c.n.data(), e.n.data(), sizeof e.n) == 0);
+        BOOST_TEST(c.enclosure[0].lo == e.enclosure[0].lo);
+        const std::string json = result_json(1, e, true);
+        BOOST_TEST(json.find(sign > 0 ? "\"n\":[\"Infinity\"," : "\"n\":[\"-Infinity\",") != std::string::npos);
+        BOOST_TEST(json.find(sign > 0 ? "\"n_decimal\":[\"Infinity\"," : "\"n_decimal\":[\"-Infinity\",") !=
+                   std::string::npos);
+    }
+    // Python reads the JSON Lines and CSV output back as +-inf (json, csv,
+    // float(), float.fromhex()); pandas when installed.
+    if (!python3_available()) {
+        BOOST_TEST_MESSAGE("python3 not found: the read-back check is skipped");
+        return;
+    }
+    char tmpl[] = "/tmp/alhazen_inf_XXXXXX";
+    BOOST_TEST_REQUIRE(::mkdtemp(tmpl) != nullptr);
+    const std::string dir = tmpl;
+    {
+        std::ofstream j(dir + "/out.jsonl"), c(dir + "/out.csv");
+        c << csv_header({"line"}, result_csv_columns()) << "\n";
+        for (double sign : {1.0, -1.0}) {
+            const Result e = solve_exact(overflowing_query(sign));
+            j << result_json(sign > 0 ? 1 : 2, e, true) << "\n";
+            CsvRow row;
+            row.add(sign > 0 ? "1" : "2");
+            append_result_cells(row, e, true);
+            c << row.str() << "\n";
+        }
+    }
+    {
+        std::ofstream py(dir + "/read.py");
+        py << "import csv, json, math, sys\n"
+              "d = sys.argv[1]\n"
+              "for line in open(d + '/out.jsonl'):\n"
+              "    o = json.loads(line)\n"
+              "    print('json', o['line'], float.fromhex(o['n'][0]), float(o['n_decimal'][0]),\n"
+              "          math.isfinite(float.fromhex(o['n'][2])))\n"
+              "for row in csv.DictReader(open(d + '/out.csv', newline='')):\n"
+              "    print('csv', row['line'], float.fromhex(row['n_x']), float(row['n_decimal_x']))\n"
+              "try:\n"
+              "    import pandas\n"
+              "except ImportError:\n"
+              "    print('pandas missing')\n"
+              "else:\n"
+              "    t = pandas.read_csv(d + '/out.csv')\n"
+              "    print('pandas', list(t['n_decimal_x']))\n";
+    }
+    const std::string out = run_capture("python3 '" + dir + "/read.py' '" + dir + "' 2>&1");
+    std::system(("rm -rf '" + dir + "'").c_str());
+    BOOST_TEST_MESSAGE("python3 output:\n" << out);
+    BOOST_TEST(out.find("json 1 inf inf True\n") != std::string::npos);
+    BOOST_TEST(out.find("json 2 -inf -inf True\n") != std::string::npos);
+    BOOST_TEST(out.find("csv 1 inf inf\n") != std::string::npos);
+    BOOST_TEST(out.find("csv 2 -inf -inf\n") != std::string::npos);
+    BOOST_TEST((out.find("pandas missing") != std::string::npos || out.find("pandas [inf, -inf]") != std::string::npos));
 }

@@ -170,14 +170,16 @@ void App::check(std::function<std::string()> fn) { checks_.push_back(std::move(f
 
 void App::add_threads(unsigned& target) {
     number("--threads", "N", target, 0, std::numeric_limits<unsigned>::max(),
-           "worker threads, 0 = all cores (default 0); capped at 256 and at the\n"
-           "amount of work; the output does not depend on N");
+           "worker threads, 0 = all cores (default 0); more than 256 is\n"
+           "capped at 256, and at the amount of work; the output does not\n"
+           "depend on N");
 }
 
 void App::add_output(std::string& target, const std::string& what) {
     text("--output", "FILE", target,
-         "write " + what + " to FILE (default standard output; '-' = standard output);\n"
-         "a regular file is replaced atomically, a device or FIFO written through");
+         "write " + what + " to FILE ('-' = standard output, the default);\n"
+         "a regular file is replaced atomically (temporary, then rename),\n"
+         "a device or FIFO is written through");
 }
 
 void App::set_version_note(std::string note) { version_note_ = std::move(note); }
@@ -251,6 +253,13 @@ int App::fail(const std::string& reason, int code) const {
 bool write_stdout(const std::string& text) {
     const bool ok = text.empty() || std::fwrite(text.data(), 1, text.size(), stdout) == text.size();
     return std::fflush(stdout) == 0 && ok && !std::ferror(stdout);
+}
+
+bool write_streaming(formats::OutputFile& out, const std::string& text) {
+    if (!out.write(text)) return false;
+    if (out.kind() == formats::OutputFile::Kind::atomic_replace) return true;
+    std::FILE* f = out.stream();
+    return f && std::fflush(f) == 0 && !std::ferror(f);
 }
 
 bool App::open_output(formats::OutputFile& out, const std::string& path) const {

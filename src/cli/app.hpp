@@ -235,4 +235,9 @@ private:
 /// (fwrite, then fflush); false on a write error.
 bool write_stdout(const std::string& text);
 
+/// Writes `text` to `out` and, when `out` is a stream someone may be
+/// reading as it comes (standard output, a FIFO, a device), flushes it;
+/// returns false on a write error (then reported by out's commit()).
+bool write_streaming(formats::OutputFile& out, const std::string& text);
+
 }  // namespace alhazen::cli

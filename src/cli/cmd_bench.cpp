@@ -11,7 +11,13 @@
 // the coordinates of the exact sample) and misclassified cases, and the
 // throughput of fast and certified batches with 1 and --threads threads (the
 // workload repeated to about 50 ms per single-thread batch).
+// Degenerate cases: --count and --exact-count are capped at 100,000 (the
+// workload is held in memory), --reps at 1000; --threads 0 (the default)
+// means all cores, as on every command; a write error stops the table and
+// gives exit 1.
 #include <algorithm>
+#include <cstdarg>
+#include <cstdint>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -21,7 +27,10 @@
 #include <vector>
 
 #include "alhazen/alhazen.hpp"
+#include "cli/app.hpp"
 #include "cli/command.hpp"
+#include "core/parallel.hpp"
+#include "formats/output_file.hpp"
 #include "datasets/families.hpp"
 #include "paths/paths_internal.hpp"
 
@@ -29,20 +38,26 @@ namespace alhazen::cli {
 
 namespace {
 
-const char* const bench_help =
+constexpr std::uint64_t max_count = 100000;  // queries per family: bounds the workload's memory
+constexpr std::uint64_t max_reps = 1000;
+
+const char* const bench_text =
     "Usage: alhazen bench [OPTIONS]\n"
     "\n"
     "Measures the seed's method (double, Ferrari), fast, certified and exact on a\n"
-    "fixed seeded workload per dataset family and prints one table.\n"
-    "\n"
-    "Options:\n"
-    "  --count N        queries per family (default 4000)\n"
-    "  --exact-count N  queries per family for exact and the error figures (default 100)\n"
-    "  --seed S         workload seed (default 1)\n"
-    "  --threads T      threads for the batch figures (default 2)\n"
-    "  --reps R         repetitions; medians are reported (default 5)\n"
-    "  --families LIST  comma-separated families or groups (default all)\n"
-    "  --help           this text\n";
+    "fixed seeded workload per dataset family and prints one table.\n";
+
+const char* const bench_epilog = "Exit status: 0 measured and written; 1 a write error; 2 usage error.\n";
+
+// printf into a std::string.
+__attribute__((format(printf, 1, 2))) std::string format(const char* fmt, ...) {
+    char buf[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    const int n = std::vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    return n < 0 ? std::string() : std::string(buf, std::min<std::size_t>(static_cast<std::size_t>(n), sizeof buf - 1));
+}
 
 using Clock = std::chrono::steady_clock;
 
@@ -83,72 +98,54 @@ struct Err {
 };
 
 int run(int argc, char** argv) {
-    long count = 4000, exact_count = 100, reps = 5;
-    unsigned threads = 2;
-    std::uint64_t seed = 1;
-    std::string fam_list = "all";
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto val = [&](const char* name) -> const char* {
-            if (i + 1 >= argc) {
-                std::fprintf(stderr, "alhazen bench: %s needs a value\n", name);
-                std::exit(2);
-            }
-            return argv[++i];
-        };
-        if (a == "--help" || a == "-h") {
-            std::fputs(bench_help, stdout);
-            return 0;
-        } else if (a == "--count") {
-            count = std::strtol(val("--count"), nullptr, 10);
-        } else if (a == "--exact-count") {
-            exact_count = std::strtol(val("--exact-count"), nullptr, 10);
-        } else if (a == "--seed") {
-            seed = std::strtoull(val("--seed"), nullptr, 0);
-        } else if (a == "--threads") {
-            threads = static_cast<unsigned>(std::strtoul(val("--threads"), nullptr, 10));
-        } else if (a == "--reps") {
-            reps = std::strtol(val("--reps"), nullptr, 10);
-        } else if (a == "--families") {
-            fam_list = val("--families");
-        } else {
-            std::fprintf(stderr, "alhazen bench: unknown option '%s' (see --help)\n", a.c_str());
-            return 2;
-        }
-    }
-    if (count < 1 || exact_count < 1 || reps < 1 || threads < 1) {
-        std::fprintf(stderr, "alhazen bench: --count, --exact-count, --reps, --threads must be positive\n");
-        return 2;
-    }
+    std::uint64_t count = 4000, exact_count = 100, reps = 5, seed = 1;
+    unsigned threads = 0;
+    std::string fam_list = "all", output = "-";
+    App app("bench", bench_text);
+    app.number("--count", "N", count, 1, max_count, "queries per family, 1..100000 (default 4000)");
+    app.number("--exact-count", "N", exact_count, 1, max_count,
+               "queries per family for exact and the error figures (default 100)");
+    app.number("--seed", "S", seed, 0, UINT64_MAX, "workload seed, decimal or 0x hex (default 1)", Radix::hex_too);
+    app.add_threads(threads);
+    app.number("--reps", "R", reps, 1, max_reps, "repetitions, 1..1000; medians are reported (default 5)");
+    app.text("--families", "LIST", fam_list, "comma-separated families or groups (default all)");
+    app.add_output(output, "the table");
+    app.set_epilog(bench_epilog);
+    if (int rc = app.parse(argc, argv); rc >= 0) return rc;
     std::vector<datasets::Family> fams;
     std::string err;
-    if (!datasets::parse_family_list(fam_list, fams, err)) {
-        std::fprintf(stderr, "alhazen bench: %s\n", err.c_str());
-        return 2;
-    }
-    std::printf("alhazen bench: %ld queries/family (exact and errors: %ld), seed %llu, medians of %ld runs, "
+    if (!datasets::parse_family_list(fam_list, fams, err)) return app.usage_error(err);
+    // The batch figures use the resolved thread count (0 = all cores, capped).
+    const unsigned batch_threads = parallel::resolve_threads(threads, std::size_t(-1));
+    formats::OutputFile out;
+    if (!app.open_output(out, output)) return exit_failure;
+    bool write_ok = true;
+    auto emit = [&](const std::string& text) { write_ok = write_ok && write_streaming(out, text); };
+    emit(format("alhazen bench: %llu queries/family (exact and errors: %llu), seed %llu, medians of %llu runs, "
                 "batch threads %u\n",
-                count, std::min(exact_count, count), static_cast<unsigned long long>(seed), reps, threads);
-    std::printf("ns/query single thread; fast/seed and cert/fast are time ratios; exact/cert = speedup of certified;\n"
+                static_cast<unsigned long long>(count), static_cast<unsigned long long>(std::min(exact_count, count)),
+                static_cast<unsigned long long>(seed), static_cast<unsigned long long>(reps), batch_threads));
+    emit(format("ns/query single thread; fast/seed and cert/fast are time ratios; exact/cert = speedup of certified;\n"
                 "fallback = certified answers that needed the exact path; ulp = med/p99/max over coordinates;\n"
                 "mis = misclassified (fast: status or flags; seed: pair found vs reflects); xT = batch speedup "
                 "with %u threads\n\n",
-                threads);
-    std::printf("%-21s %8s %8s %8s %9s %8s %8s %9s %9s %13s %4s %13s %4s %6s %6s\n", "family", "seed", "fast",
+                batch_threads));
+    emit(format("%-21s %8s %8s %8s %9s %8s %8s %9s %9s %13s %4s %13s %4s %6s %6s\n", "family", "seed", "fast",
                 "cert", "exact", "fast/sd", "cert/fs", "exact/ct", "fallback", "fast ulp", "mis", "seed ulp",
-                "mis", "fastxT", "certxT");
+                "mis", "fastxT", "certxT"));
     for (datasets::Family f : fams) {
+        if (!write_ok) break;
         std::vector<DoubleQuery> dq;
         std::vector<Query> qs;
-        for (long i = 0; i < count; ++i) {
-            dq.push_back(datasets::make_case(f, seed, static_cast<std::uint64_t>(i)));
+        for (std::uint64_t i = 0; i < count; ++i) {
+            dq.push_back(datasets::make_case(f, seed, i));
             qs.push_back(to_query(dq.back()));
         }
         const std::size_t n = dq.size();
         std::vector<double> t_seed, t_fast, t_cert, t_fb1, t_fbT, t_cb1, t_cbT;
         volatile double sink = 0;
         CertifiedStats stats;
-        for (long r = 0; r < reps; ++r) {
+        for (std::uint64_t r = 0; r < reps; ++r) {
             t_seed.push_back(time_ns(n, [&] {
                 for (const auto& q : dq) sink = sink + paths::solve_seed(q).n[0];
             }));
@@ -171,11 +168,11 @@ int run(int argc, char** argv) {
         std::vector<Query> qsb;
         for (std::size_t k = 0, m = repeat_of(median(t_fast)); k < m; ++k) dqb.insert(dqb.end(), dq.begin(), dq.end());
         for (std::size_t k = 0, m = repeat_of(median(t_cert)); k < m; ++k) qsb.insert(qsb.end(), qs.begin(), qs.end());
-        for (long r = 0; r < reps; ++r) {
+        for (std::uint64_t r = 0; r < reps; ++r) {
             t_fb1.push_back(time_ns(dqb.size(), [&] { sink = sink + solve_fast_batch(dqb, 1).back().n[0]; }));
-            t_fbT.push_back(time_ns(dqb.size(), [&] { sink = sink + solve_fast_batch(dqb, threads).back().n[0]; }));
+            t_fbT.push_back(time_ns(dqb.size(), [&] { sink = sink + solve_fast_batch(dqb, batch_threads).back().n[0]; }));
             t_cb1.push_back(time_ns(qsb.size(), [&] { sink = sink + solve_batch(qsb, Path::certified, {}, 1).back().n[0]; }));
-            t_cbT.push_back(time_ns(qsb.size(), [&] { sink = sink + solve_batch(qsb, Path::certified, {}, threads).back().n[0]; }));
+            t_cbT.push_back(time_ns(qsb.size(), [&] { sink = sink + solve_batch(qsb, Path::certified, {}, batch_threads).back().n[0]; }));
         }
         // Exact on the sample, and the error figures against it.
         const std::size_t ne = static_cast<std::size_t>(std::min(exact_count, count));
@@ -208,13 +205,13 @@ int run(int argc, char** argv) {
         const double fallback = stats.queries ? static_cast<double>(stats.solve_fallbacks + stats.non_double_inputs) /
                                                     static_cast<double>(stats.queries)
                                               : 0.0;
-        std::printf("%-21s %8.1f %8.1f %8.1f %9.0f %8.2f %8.2f %9.0f %9.2e %13s %4ld %13s %4ld %6.2f %6.2f\n",
+        emit(format("%-21s %8.1f %8.1f %8.1f %9.0f %8.2f %8.2f %9.0f %9.2e %13s %4ld %13s %4ld %6.2f %6.2f\n",
                     datasets::family_name(f), ms, mf, mc, t_exact, mf / ms, mc / mf, t_exact / mc, fallback,
                     ef.summary().c_str(), ef.mis, es.summary().c_str(), es.mis, median(t_fb1) / median(t_fbT),
-                    median(t_cb1) / median(t_cbT));
-        std::fflush(stdout);
+                    median(t_cb1) / median(t_cbT)));
     }
-    return 0;
+    if (!app.finish_output(out)) return exit_failure;
+    return exit_ok;
 }
 
 const Registration reg{{"bench", "benchmark the seed's method, fast, certified and exact paths", &run}};

@@ -1,16 +1,20 @@
 // `alhazen classify`: the exact status and flags of each record, with no
 // root isolation (docs/cli.md, "classify").
 //
-// Same input and error records as `solve`; the records are classified one
-// after another (classification is a handful of exact sign tests on the
-// input, so there is nothing to gain from threads), in input order, in
-// bounded batches.  Exit code 1 when any record was an error.
+// Same input, options and error records as `solve`; the records of each
+// bounded batch are classified on --threads workers (each into its own slot,
+// so the output is the same for any thread count) and written in input
+// order.  Exit code 1 when any record was an error (malformed, or its
+// classification failed, e.g. memory exhausted) or on a write error (which
+// stops at once).
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "cli/command.hpp"
 #include "cli/options.hpp"
+#include "core/parallel.hpp"
+#include "formats/output_file.hpp"
 
 namespace alhazen::cli {
 
@@ -19,72 +23,84 @@ namespace {
 constexpr std::size_t batch_records = 4096;
 constexpr std::size_t batch_bytes = std::size_t(16) << 20;
 
-const char* const classify_help =
+const char* const classify_text =
     "Usage: alhazen classify [FILE] [OPTIONS]\n"
     "       alhazen classify --S x,y,z --L x,y,z [--center x,y,z] [--radius r] [OPTIONS]\n"
     "       alhazen classify --example [OPTIONS]\n"
     "\n"
     "Prints the exact classification (status and flags) of every record of FILE\n"
     "(standard input when FILE is absent or '-'), without computing N.\n"
-    "Input: as for 'alhazen solve' (see 'alhazen solve --help' and docs/cli.md).\n"
-    "\n"
-    "Options:\n"
-    "  --S x,y,z          receiver S (one query; with --L)\n"
-    "  --L x,y,z          light L\n"
-    "  --center x,y,z     sphere centre (default 0,0,0)\n"
-    "  --radius r         sphere radius (default 1)\n"
-    "  --example          classify the built-in example\n"
-    "  --format F         jsonl (default) or csv\n"
-    "  --help             this text\n"
-    "  --version          the version\n"
-    "\n"
+    "Input: as for 'alhazen solve' (see 'alhazen solve --help' and docs/cli.md).\n";
+
+const char* const classify_epilog =
     "Output (format version 1, docs/cli.md): {\"line\":N,\"status\":\"...\",\"flags\":[...]} per record;\n"
-    "a malformed record gives {\"line\":N,\"status\":\"error\",\"message\":\"...\"}.\n"
+    "a malformed record, or one that could not be classified, gives\n"
+    "{\"line\":N,\"status\":\"error\",\"message\":\"...\"}.\n"
     "Statuses: reflects, shadowed, invalid.  Flags: light_not_outside, receiver_inside,\n"
     "bad_radius, receiver_on_sphere, receiver_at_light, parallel, antiparallel, grazing,\n"
     "pole, multiple_root (docs/classification.md).\n"
     "\n"
-    "Exit status: 0 all records classified; 1 some record was an error; 2 usage or input error.\n";
+    "Exit status: 0 all records classified; 1 some record was an error, or a write error;\n"
+    "2 usage or input error.\n";
 
 int run_classify(int argc, char** argv) {
     Options opt;
+    App app("classify", classify_text);
+    add_record_options(app, opt);
+    app.add_threads(opt.threads);
+    app.set_epilog(classify_epilog);
     RecordSource source;
-    if (int rc = start_command(argc, argv, OptionSpec{"classify", false}, classify_help, opt, source); rc >= 0)
-        return rc;
+    formats::OutputFile out;
+    if (int rc = start_command(app, argc, argv, opt, source, out); rc >= 0) return rc;
     const bool csv = opt.format == Format::csv;
     const std::size_t columns = formats::classification_csv_columns().size();
     bool any_error = false;
-    if (csv && !write_out(formats::csv_header({"line"}, formats::classification_csv_columns()) + "\n")) return exit_usage;
+    bool write_ok = !csv || write_streaming(out, formats::csv_header({"line"}, formats::classification_csv_columns()) + "\n");
     std::vector<formats::Record> batch;
+    std::vector<Classification> cls;
     std::string text;
-    for (;;) {
+    while (write_ok) {
         batch.clear();
         if (!source.next_batch(batch, batch_records, batch_bytes)) break;
+        // Each record's classification goes to its own slot: the output is
+        // the same for any thread count.  A record whose classification
+        // throws (memory exhausted) becomes an error record naming its line.
+        cls.assign(batch.size(), Classification{});
+        parallel::parallel_for(batch.size(), parallel::resolve_threads(opt.threads, batch.size()),
+                               [&](std::size_t i, unsigned) {
+                                   formats::Record& r = batch[i];
+                                   if (!r.ok) return;
+                                   try {
+                                       cls[i] = classify(r.query);
+                                   } catch (...) {
+                                       r.ok = false;
+                                       r.error = "line " + std::to_string(r.line) + ": " + parallel::failure_reason();
+                                   }
+                               });
         text.clear();
-        for (const formats::Record& r : batch) {
+        for (std::size_t i = 0; i < batch.size(); ++i) {
+            const formats::Record& r = batch[i];
             if (!r.ok) any_error = true;
             if (csv) {
                 formats::CsvRow row;
                 row.add(std::to_string(r.line));
                 if (r.ok)
-                    formats::append_classification_cells(row, classify(r.query));
+                    formats::append_classification_cells(row, cls[i]);
                 else
                     formats::append_error_cells(row, r.error, columns);
                 text += row.str();
             } else {
-                text += r.ok ? formats::classification_json(r.line, classify(r.query)) : formats::error_json(r.line, r.error);
+                text += r.ok ? formats::classification_json(r.line, cls[i]) : formats::error_json(r.line, r.error);
             }
             text.push_back('\n');
         }
-        if (!write_out(text) || std::fflush(stdout) != 0) {
-            std::fprintf(stderr, "alhazen classify: write error on standard output\n");
-            return exit_record_errors;
-        }
+        write_ok = write_streaming(out, text);
     }
-    if (std::string e = source.read_error(); !e.empty()) {
-        std::fprintf(stderr, "alhazen classify: %s\n", e.c_str());
-        return exit_usage;
+    if (std::string e = source.read_error(); !e.empty() && write_ok) {
+        out.abort();
+        return app.fail(e, exit_usage);
     }
+    if (!app.finish_output(out)) return exit_failure;
     return any_error ? exit_record_errors : exit_ok;
 }
 

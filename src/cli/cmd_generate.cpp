@@ -15,6 +15,7 @@
 #include <cstring>
 #include <string>
 
+#include "cli/app.hpp"
 #include "cli/command.hpp"
 #include "datasets/generate.hpp"
 #include "formats/output_file.hpp"
@@ -23,50 +24,38 @@ namespace alhazen::cli {
 
 namespace {
 
-const char* const generate_help =
+constexpr std::uint64_t max_count = 1000000000000ULL;  // records per family
+
+const char* const generate_text =
     "Usage: alhazen generate [OPTIONS]\n"
     "\n"
     "Writes a certified reference dataset: for each chosen family, --count records whose\n"
     "inputs are exact binary64 values and whose answers (status, flags, correctly\n"
-    "rounded N, enclosures) come from the certified path.\n"
-    "\n"
-    "Options:\n"
-    "  --seed N           seed (decimal or 0x hex; default 1); the output is a pure\n"
-    "                     function of the options\n"
-    "  --count N          records PER FAMILY (default 1000); total = N x families\n"
-    "  --families LIST    comma-separated families or groups (all, generic, gnss, extreme,\n"
-    "                     near, exact); default all; see --list-families\n"
-    "  --list-families    print the families and exit\n"
-    "  --format F         jsonl (default) or csv\n"
-    "  --output FILE      write FILE (a regular file atomically: a unique temporary\n"
-    "                     renamed on success; a device or FIFO written through) and\n"
-    "                     FILE.manifest.json; default standard output, no manifest\n"
-    "  --manifest FILE    write the manifest to FILE (also with standard output)\n"
-    "  --shard K/N        write only shard K of N (1 <= K <= N): the N shards\n"
-    "                     concatenate byte for byte to the unsharded output\n"
-    "  --bits P           enclosure width <= 2^-P (default 64)\n"
-    "  --path P           certified (default) or exact (same answers, slower)\n"
-    "  --threads N        worker threads, 0 = all cores (default); output is independent\n"
-    "  --progress         progress (rate, ETA) on stderr; automatic when stderr is a tty\n"
-    "  --no-progress      never show progress\n"
-    "  --help             this text\n"
-    "\n"
+    "rounded N, enclosures) come from the certified path.\n";
+
+const char* const generate_epilog =
     "Record format: docs/datasets.md (schema version 1).\n"
     "Exit status: 0 success; 1 a record failed or a write error; 2 usage error.\n";
 
-int usage(const std::string& msg) {
-    std::fprintf(stderr, "alhazen generate: %s (see 'alhazen generate --help')\n", msg.c_str());
-    return 2;
+// Rewrites the family parser's "... (see 'alhazen generate --list-families')"
+// so that the usage error carries one "(see ...)" only.
+std::string family_error(std::string e) {
+    if (auto p = e.find(" (see '"); p != std::string::npos && !e.empty() && e.back() == ')')
+        e = e.substr(0, p) + "; " + e.substr(p + 6, e.size() - p - 7) + " lists them";
+    return e;
 }
 
-bool parse_u64(const char* t, std::uint64_t& out) {
-    if (!t || !*t || *t == '-') return false;
-    char* end = nullptr;
-    errno = 0;
-    unsigned long long v = std::strtoull(t, &end, 0);
-    if (errno || *end) return false;
-    out = v;
-    return true;
+// Reads "K/N" with 1 <= K <= N <= 2^32.
+std::string parse_shard(const std::string& v, std::uint64_t& k, std::uint64_t& n) {
+    const std::string reason = "--shard must be K/N with 1 <= K <= N <= 4294967296, got '" + v + "'";
+    const auto slash = v.find('/');
+    if (slash == std::string::npos) return reason;
+    std::uint64_t a = 0, b = 0;
+    if (!App::parse_unsigned("--shard", v.substr(0, slash), 1, 4294967296ULL, Radix::decimal, a).empty() ||
+        !App::parse_unsigned("--shard", v.substr(slash + 1), 1, 4294967296ULL, Radix::decimal, b).empty() || a > b)
+        return reason;
+    k = a, n = b;
+    return std::string();
 }
 
 std::string human(double v) {
@@ -80,71 +69,57 @@ std::string human(double v) {
 int run_generate(int argc, char** argv) {
     datasets::GenerateOptions opt;
     std::string output, manifest;
-    int progress = -1;  // -1 automatic
-    for (int i = 1; i < argc; ++i) {
-        std::string a = argv[i];
-        std::string val;
-        bool has_val = false;
-        if (auto eq = a.find('='); a.rfind("--", 0) == 0 && eq != std::string::npos) {
-            val = a.substr(eq + 1), a = a.substr(0, eq), has_val = true;
+    bool list = false, progress_on = false, progress_off = false;
+    App app("generate", generate_text);
+    app.set_version_note("dataset schema version 1");
+    app.number("--seed", "N", opt.seed, 0, UINT64_MAX,
+               "seed, decimal (leading zeros are not octal: 010 is 10) or 0x hex;\n"
+               "default 1; the output is a pure function of the options", Radix::hex_too);
+    app.number("--count", "N", opt.count, 0, max_count,
+               "records PER FAMILY (default 1000, at most 10^12); total = N x families");
+    app.custom("--families", "LIST",
+               "comma-separated families or groups (all, generic, gnss, extreme,\n"
+               "near, exact); default all; see --list-families",
+               [&opt](const std::string& v) {
+                   std::string err;
+                   return datasets::parse_family_list(v, opt.families, err) ? std::string() : family_error(err);
+               });
+    app.flag("--list-families", list, "print the families and exit");
+    app.add_format(opt.format);
+    app.text("-o,--output", "FILE", output,
+             "write FILE (a regular file atomically: a unique temporary\n"
+             "renamed on success; a device or FIFO written through) and\n"
+             "FILE.manifest.json; default standard output ('-'), no manifest");
+    app.text("--manifest", "FILE", manifest, "write the manifest to FILE (also with standard output)");
+    app.custom("--shard", "K/N",
+               "write only shard K of N (1 <= K <= N): the N shards\n"
+               "concatenate byte for byte to the unsharded output",
+               [&opt](const std::string& v) { return parse_shard(v, opt.shard_k, opt.shard_n); });
+    app.number("--bits", "P", opt.solve.bits, 1, static_cast<std::uint64_t>(max_bits),
+               "enclosure width <= 2^-P, 1 <= P <= 100000 (default 64)");
+    app.choice("--path", "P", opt.path, {{"certified", Path::certified}, {"exact", Path::exact}},
+               "certified (default) or exact (same answers, slower)");
+    app.add_threads(opt.threads);
+    app.flag("--progress", progress_on, "progress (rate, ETA) on stderr; automatic when stderr is a tty");
+    app.flag("--no-progress", progress_off, "never show progress");
+    app.check([&] {
+        return progress_on && progress_off ? std::string("give only one of --progress and --no-progress") : std::string();
+    });
+    app.set_epilog(generate_epilog);
+    if (int rc = app.parse(argc, argv); rc >= 0) return rc;
+    if (list) {
+        std::string text;
+        char line[512];
+        for (auto f : datasets::all_families()) {
+            std::snprintf(line, sizeof line, "%-22s %s%s\n", datasets::family_name(f), datasets::family_description(f),
+                          datasets::family_is_constructed(f) ? " [exact construction]" : "");
+            text += line;
         }
-        auto need = [&](std::string& v) {
-            if (has_val) return v = val, true;
-            if (i + 1 >= argc) return false;
-            v = argv[++i];
-            return true;
-        };
-        std::string v;
-        if (a == "--help" || a == "-h") {
-            std::fputs(generate_help, stdout);
-            return 0;
-        } else if (a == "--list-families") {
-            for (auto f : datasets::all_families())
-                std::printf("%-22s %s%s\n", datasets::family_name(f), datasets::family_description(f),
-                            datasets::family_is_constructed(f) ? " [exact construction]" : "");
-            return 0;
-        } else if (a == "--progress") {
-            progress = 1;
-        } else if (a == "--no-progress") {
-            progress = 0;
-        } else if (a == "--seed" || a == "--count" || a == "--threads" || a == "--bits") {
-            std::uint64_t n = 0;
-            if (!need(v) || !parse_u64(v.c_str(), n)) return usage(a + " needs a non-negative integer");
-            if (a == "--seed") opt.seed = n;
-            if (a == "--count") opt.count = n;
-            if (a == "--threads") {
-                if (n > 1024) return usage("--threads must be at most 1024");
-                opt.threads = static_cast<unsigned>(n);
-            }
-            if (a == "--bits") {
-                if (n < 1 || n > static_cast<std::uint64_t>(max_bits)) return usage("--bits must be in [1, 100000]");
-                opt.solve.bits = static_cast<int>(n);
-            }
-        } else if (a == "--families") {
-            std::string err;
-            if (!need(v)) return usage("--families needs a list");
-            if (!datasets::parse_family_list(v, opt.families, err)) return usage(err);
-        } else if (a == "--format") {
-            if (!need(v) || (v != "jsonl" && v != "csv")) return usage("--format must be jsonl or csv");
-            opt.format = v == "csv" ? datasets::DataFormat::csv : datasets::DataFormat::jsonl;
-        } else if (a == "--path") {
-            if (!need(v) || (v != "certified" && v != "exact")) return usage("--path must be certified or exact");
-            opt.path = v == "exact" ? Path::exact : Path::certified;
-        } else if (a == "--output" || a == "-o") {
-            if (!need(output) || output.empty()) return usage("--output needs a file name");
-        } else if (a == "--manifest") {
-            if (!need(manifest) || manifest.empty()) return usage("--manifest needs a file name");
-        } else if (a == "--shard") {
-            std::uint64_t k = 0, n = 0;
-            auto slash = need(v) ? v.find('/') : std::string::npos;
-            if (slash == std::string::npos || !parse_u64(v.substr(0, slash).c_str(), k) ||
-                !parse_u64(v.substr(slash + 1).c_str(), n) || k < 1 || k > n)
-                return usage("--shard must be K/N with 1 <= K <= N");
-            opt.shard_k = k, opt.shard_n = n;
-        } else {
-            return usage("unknown option '" + a + "'");
-        }
+        if (!write_stdout(text)) return app.fail(std::string("write error on standard output: ") + std::strerror(errno));
+        return 0;
     }
+    const int progress = progress_on ? 1 : progress_off ? 0 : -1;  // -1 automatic
+    if (output == "-") output.clear();
     if (!output.empty() && manifest.empty()) manifest = output + ".manifest.json";
     const bool show = progress == 1 || (progress == -1 && isatty(fileno(stderr)));
 
@@ -179,12 +154,16 @@ int run_generate(int argc, char** argv) {
         s = datasets::generate(opt, out, report);
     } catch (const std::exception& e) {
         outfile.abort();
-        return usage(e.what());
+        return app.usage_error(e.what());
     }
     {
         std::string err;
         // A failed fwrite sets the stream's error flag, which commit reports
         // with strerror; a write_failed without it is reported here.
+        // The data file and its manifest are published under one lock on
+        // the data file's directory: concurrent runs with the same --output
+        // publish whole pairs, so the surviving pair is one run's.
+        formats::PublishLock publishing(output.empty() ? manifest : output);
         bool ok;
         if (s.write_failed && !std::ferror(out)) {
             outfile.abort();

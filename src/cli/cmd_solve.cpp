@@ -6,16 +6,20 @@
 // the requested threads and written before the next is read: memory is
 // bounded for any input size, and the output, in input order, is the same
 // bytes for any thread count (solve_batch writes each result to its slot).
-// Degenerate cases: a malformed record becomes an error record and
-// processing continues (exit code 1 at the end); with --path fast a record
-// whose inputs are not all binary64 values is an error record (the fast
-// path takes doubles only); the single query of --S/--L has line 0.
+// Degenerate cases: a malformed record, or one solve_batch could not answer
+// (Result::error), becomes an error record naming the line and processing
+// continues (exit code 1 at the end); a write error stops at once (exit 1);
+// with --path fast a record whose inputs are not all binary64 values is an
+// error record (the fast path takes doubles only); the single query of
+// --S/--L has line 0; after an input read error a regular --output file is
+// not published (exit 2).
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "cli/command.hpp"
 #include "cli/options.hpp"
+#include "formats/output_file.hpp"
 
 namespace alhazen::cli {
 
@@ -24,7 +28,7 @@ namespace {
 constexpr std::size_t batch_records = 4096;
 constexpr std::size_t batch_bytes = std::size_t(16) << 20;
 
-const char* const solve_help =
+const char* const solve_text =
     "Usage: alhazen solve [FILE] [OPTIONS]\n"
     "       alhazen solve --S x,y,z --L x,y,z [--center x,y,z] [--radius r] [OPTIONS]\n"
     "       alhazen solve --example [OPTIONS]\n"
@@ -33,61 +37,60 @@ const char* const solve_help =
     "for every record of FILE (standard input when FILE is absent or '-').\n"
     "\n"
     "Input: one record per line, 'sx sy sz lx ly lz [cx cy cz r]', fields separated by\n"
-    "blanks or commas; '#' comment lines and blank lines are skipped.  Numbers are exact:\n"
-    "decimals (0.1 is 1/10), C99 hex floats (0x1.8p+1), integers, rationals p/q.\n"
-    "Default sphere: centre (0,0,0), radius 1.\n"
-    "\n"
-    "Options:\n"
-    "  --S x,y,z          receiver S (one query; with --L)\n"
-    "  --L x,y,z          light L\n"
-    "  --center x,y,z     sphere centre (default 0,0,0)\n"
-    "  --radius r         sphere radius (default 1)\n"
-    "  --example          solve the built-in example (reflects, exact, shadowed, grazing,\n"
-    "                     pole, invalid)\n"
-    "  --bits P           enclosure width <= 2^-P, 1 <= P <= 100000 (default 64)\n"
-    "  --format F         jsonl (default) or csv\n"
-    "  --path P           certified (default), exact, or fast (double approximation,\n"
-    "                     no enclosure; binary64 inputs only)\n"
-    "  --threads N        worker threads, 0 = all cores (default 0); the output does not\n"
-    "                     depend on N\n"
-    "  --algebraic        add the algebraic description of N\n"
-    "  --help             this text\n"
-    "  --version          the version\n"
-    "\n"
+    "blanks or commas; '#' comment lines, blank lines and a first line that is a CSV\n"
+    "header (sx,sy,sz,lx,ly,lz[,cx,cy,cz,r]) are skipped.  Numbers are exact (unless\n"
+    "--numbers double): decimals (0.1 is 1/10), C99 hex floats (0x1.8p+1), integers,\n"
+    "rationals p/q.  Default sphere: centre (0,0,0), radius 1.\n";
+
+const char* const solve_epilog =
     "Output (format version 1, docs/cli.md): one JSON object per record, in input order:\n"
     "  {\"line\":1,\"status\":\"reflects\",\"flags\":[],\"n\":[3 hex floats],\"n_decimal\":[...],\n"
     "   \"enclosure\":[[lo,hi],[lo,hi],[lo,hi]],\"exact\":false}\n"
-    "A malformed record gives {\"line\":N,\"status\":\"error\",\"message\":\"...\"}.\n"
+    "A malformed record, or one the solver could not answer, gives\n"
+    "  {\"line\":N,\"status\":\"error\",\"message\":\"...\"}.\n"
     "\n"
-    "Exit status: 0 all records solved; 1 some record was an error; 2 usage or input error.\n";
+    "Exit status: 0 all records solved; 1 some record was an error, or a write error;\n"
+    "2 usage or input error.\n";
 
 int run_solve(int argc, char** argv) {
     Options opt;
+    App app("solve", solve_text);
+    add_record_options(app, opt);
+    app.number("--bits", "P", opt.solve.bits, 1, static_cast<std::uint64_t>(max_bits),
+               "enclosure width <= 2^-P, 1 <= P <= 100000 (default 64)");
+    app.choice("--path", "P", opt.path, {{"certified", Path::certified}, {"exact", Path::exact}, {"fast", Path::fast}},
+               "certified (default), exact, or fast (double approximation,\n"
+               "no enclosure; binary64 inputs only)");
+    app.add_threads(opt.threads);
+    app.flag("--algebraic", opt.solve.want_algebraic, "add the algebraic description of N");
+    app.set_epilog(solve_epilog);
     RecordSource source;
-    if (int rc = start_command(argc, argv, OptionSpec{"solve", true}, solve_help, opt, source); rc >= 0)
-        return rc;
+    formats::OutputFile out;
+    if (int rc = start_command(app, argc, argv, opt, source, out); rc >= 0) return rc;
     const bool csv = opt.format == Format::csv;
     const bool with_enclosure = opt.path != Path::fast;
     opt.solve.want_enclosure = with_enclosure;
     const std::size_t columns = formats::result_csv_columns().size();
     bool any_error = false;
-    if (csv && !write_out(formats::csv_header({"line"}, formats::result_csv_columns()) + "\n")) return exit_usage;
+    bool write_ok = !csv || write_streaming(out, formats::csv_header({"line"}, formats::result_csv_columns()) + "\n");
 
     std::vector<formats::Record> batch;
     std::vector<Query> queries;
     std::vector<std::size_t> slot;  // slot[i]: index in `queries` of record i, or npos
     std::string text;
-    for (;;) {
+    while (write_ok) {
         batch.clear();
         if (!source.next_batch(batch, batch_records, batch_bytes)) break;
         queries.clear();
         slot.assign(batch.size(), std::size_t(-1));
         for (std::size_t i = 0; i < batch.size(); ++i) {
             formats::Record& r = batch[i];
-            if (r.ok && opt.path == Path::fast && !is_double_query(r.query)) {
-                r.ok = false;
-                r.error = "line " + std::to_string(r.line) +
-                          ": --path fast takes binary64 inputs only, and a field of this record is not a binary64 value";
+            if (r.ok && opt.path == Path::fast) {
+                if (const char* field = non_double_field(r.query)) {
+                    r.ok = false;
+                    r.error = "line " + std::to_string(r.line) + ": --path fast takes binary64 inputs only, and field " +
+                              field + " of this record is not a binary64 value (--numbers double rounds it)";
+                }
             }
             if (!r.ok) continue;
             slot[i] = queries.size();
@@ -96,7 +99,13 @@ int run_solve(int argc, char** argv) {
         std::vector<Result> results = solve_batch(queries, opt.path, opt.solve, opt.threads);
         text.clear();
         for (std::size_t i = 0; i < batch.size(); ++i) {
-            const formats::Record& r = batch[i];
+            formats::Record& r = batch[i];
+            // A record solve_batch could not answer (Result::error, e.g. memory
+            // exhausted) is an error record naming the line, like a parse error.
+            if (slot[i] != std::size_t(-1) && !results[slot[i]].error.empty()) {
+                r.error = "line " + std::to_string(r.line) + ": " + results[slot[i]].error;
+                slot[i] = std::size_t(-1);
+            }
             if (csv) {
                 formats::CsvRow row;
                 row.add(std::to_string(r.line));
@@ -112,15 +121,16 @@ int run_solve(int argc, char** argv) {
             text.push_back('\n');
             if (slot[i] == std::size_t(-1)) any_error = true;
         }
-        if (!write_out(text) || std::fflush(stdout) != 0) {
-            std::fprintf(stderr, "alhazen solve: write error on standard output\n");
-            return exit_record_errors;
-        }
+        write_ok = write_streaming(out, text);
     }
-    if (std::string e = source.read_error(); !e.empty()) {
-        std::fprintf(stderr, "alhazen solve: %s\n", e.c_str());
-        return exit_usage;
+    // A write error ends the run at once (the rest could not be written);
+    // commit() reports it, naming the output.  After a read error a regular
+    // --output file is not published (it would look complete).
+    if (std::string e = source.read_error(); !e.empty() && write_ok) {
+        out.abort();
+        return app.fail(e, exit_usage);
     }
+    if (!app.finish_output(out)) return exit_failure;
     return any_error ? exit_record_errors : exit_ok;
 }
 

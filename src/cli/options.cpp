@@ -1,12 +1,14 @@
-// Shared option parsing and input sources of `solve` and `classify`
-// (docs/cli.md, "Options").
+// The record input of `solve` and `classify` (docs/cli.md, "Options"):
+// their input options declared on the command's App, and the record source.
 //
-// Degenerate cases handled: an option given twice (the last wins), a
-// missing value ("--bits" at the end), a value that is not a number or is
-// out of range, two positional files, FILE together with --example or
-// --S/--L, --S without --L (and vice versa), a point that does not have
-// exactly three comma-separated numbers.  Each is a usage error (exit 2).
+// Degenerate cases handled: FILE together with --example or --S/--L, --S
+// without --L (and vice versa), a point that does not have exactly three
+// comma-separated numbers, a number that does not parse (each a usage error,
+// exit 2; a repeated option is one too, by App); a file that cannot be
+// opened (exit 2, naming the file and strerror).
 #include "cli/options.hpp"
+
+#include "formats/output_file.hpp"
 
 #include <cerrno>
 #include <cstdio>
@@ -19,19 +21,8 @@ namespace alhazen::cli {
 
 namespace {
 
-// Parses a decimal integer in [lo, hi].
-bool parse_int(const std::string& s, long lo, long hi, long& out) {
-    if (s.empty() || s.size() > 18) return false;
-    for (char c : s)
-        if (c < '0' || c > '9') return false;
-    long v = std::strtol(s.c_str(), nullptr, 10);
-    if (v < lo || v > hi) return false;
-    out = v;
-    return true;
-}
-
 // Parses "x,y,z" into three exact numbers.
-bool parse_point(const std::string& name, const std::string& s, Point& p, std::string& error) {
+bool parse_point(const std::string& name, const std::string& s, Point& p, NumberMode mode, std::string& error) {
     std::vector<std::string> parts;
     std::size_t start = 0;
     for (;;) {
@@ -49,7 +40,7 @@ bool parse_point(const std::string& name, const std::string& s, Point& p, std::s
         std::string& part = parts[i];
         part.erase(0, part.find_first_not_of(" \t"));
         part.erase(part.find_last_not_of(" \t") + 1);
-        NumberParse np = parse_number(parts[i]);
+        NumberParse np = parse_number(parts[i], mode);
         if (!np.ok) {
             error = name + " component " + std::to_string(i + 1) + " '" + parts[i] + "': " + np.error;
             return false;
@@ -61,156 +52,50 @@ bool parse_point(const std::string& name, const std::string& s, Point& p, std::s
 
 }  // namespace
 
-bool parse_options(int argc, char** argv, const OptionSpec& spec, Options& out, std::string& error) {
-    bool have_s = false, have_l = false, have_c = false, have_r = false, have_file = false;
-    bool options_done = false;
-    for (int i = 1; i < argc; ++i) {
-        std::string arg = argv[i];
-        if (options_done || arg == "-" || arg.size() < 2 || arg.compare(0, 2, "--") != 0) {
-            if (!options_done && arg.size() >= 2 && arg[0] == '-' && arg != "-") {
-                error = "unknown option '" + arg + "'";
-                return false;
-            }
-            if (have_file) {
-                error = "more than one input file ('" + out.file + "' and '" + arg + "')";
-                return false;
-            }
-            have_file = true;
-            out.file = arg == "-" ? std::string() : arg;
-            continue;
-        }
-        if (arg == "--") {
-            options_done = true;
-            continue;
-        }
-        std::string name = arg, value;
-        bool inline_value = false;
-        if (auto eq = arg.find('='); eq != std::string::npos) {
-            name = arg.substr(0, eq);
-            value = arg.substr(eq + 1);
-            inline_value = true;
-        }
-        auto flag = [&](bool& target) {
-            if (inline_value) {
-                error = "option " + name + " takes no value";
-                return false;
-            }
-            target = true;
-            return true;
-        };
-        auto take_value = [&]() {
-            if (inline_value) return true;
-            if (i + 1 >= argc) {
-                error = "option " + name + " needs a value";
-                return false;
-            }
-            value = argv[++i];
-            return true;
-        };
-        if (name == "--help") {
-            if (!flag(out.help)) return false;
-        } else if (name == "--version") {
-            if (!flag(out.version)) return false;
-        } else if (name == "--example") {
-            if (!flag(out.example)) return false;
-        } else if (name == "--format") {
-            if (!take_value()) return false;
-            if (value == "jsonl")
-                out.format = Format::jsonl;
-            else if (value == "csv")
-                out.format = Format::csv;
-            else {
-                error = "--format must be jsonl or csv, got '" + value + "'";
-                return false;
-            }
-        } else if (name == "--S" || name == "--L" || name == "--center") {
-            if (!take_value()) return false;
-            Point& p = name == "--S" ? out.single_query.s : name == "--L" ? out.single_query.l : out.single_query.center;
-            if (!parse_point(name, value, p, error)) return false;
-            (name == "--S" ? have_s : name == "--L" ? have_l : have_c) = true;
-        } else if (name == "--radius") {
-            if (!take_value()) return false;
-            NumberParse np = parse_number(value);
-            if (!np.ok) {
-                error = "--radius '" + value + "': " + np.error;
-                return false;
-            }
-            out.single_query.radius = np.value;
-            have_r = true;
-        } else if (spec.solve_options && name == "--bits") {
-            long v = 0;
-            if (!take_value()) return false;
-            if (!parse_int(value, 1, max_bits, v)) {
-                error = "--bits must be an integer from 1 to " + std::to_string(max_bits) + ", got '" + value + "'";
-                return false;
-            }
-            out.solve.bits = static_cast<int>(v);
-        } else if (spec.solve_options && name == "--path") {
-            if (!take_value()) return false;
-            if (value == "certified")
-                out.path = Path::certified;
-            else if (value == "exact")
-                out.path = Path::exact;
-            else if (value == "fast")
-                out.path = Path::fast;
-            else {
-                error = "--path must be certified, exact or fast, got '" + value + "'";
-                return false;
-            }
-        } else if (spec.solve_options && name == "--threads") {
-            long v = 0;
-            if (!take_value()) return false;
-            if (!parse_int(value, 0, 4096, v)) {
-                error = "--threads must be an integer from 0 (all cores) to 4096, got '" + value + "'";
-                return false;
-            }
-            out.threads = static_cast<unsigned>(v);
-        } else if (spec.solve_options && name == "--algebraic") {
-            if (!flag(out.solve.want_algebraic)) return false;
-        } else {
-            error = "unknown option '" + name + "'";
-            return false;
-        }
-    }
-    if (out.help || out.version) return true;
-    if (have_s != have_l) {
-        error = have_s ? "--S needs --L" : "--L needs --S";
-        return false;
-    }
-    if ((have_c || have_r) && !have_s) {
-        error = "--center and --radius need --S and --L";
-        return false;
-    }
-    out.single = have_s;
-    int sources = (have_file ? 1 : 0) + (out.example ? 1 : 0) + (out.single ? 1 : 0);
-    if (sources > 1) {
-        error = "give only one input: FILE, --example, or --S/--L";
-        return false;
-    }
-    return true;
+void add_record_options(App& app, Options& opt) {
+    app.positional("FILE", opt.file, "");
+    // --numbers is declared first: values convert in declaration order, so
+    // the points below are read in the chosen mode.
+    app.add_numbers(opt.numbers);
+    auto point = [&app, &opt](const char* name, Point& target) {
+        const std::string n = name;
+        app.custom(n, "x,y,z", n == "--S" ? "receiver S (one query; with --L)" : n == "--L" ? "light L" : "sphere centre (default 0,0,0)",
+                   [n, &target, &opt](const std::string& v) {
+                       std::string error;
+                       return parse_point(n, v, target, opt.numbers, error) ? std::string() : error;
+                   });
+    };
+    point("--S", opt.single_query.s);
+    point("--L", opt.single_query.l);
+    point("--center", opt.single_query.center);
+    app.custom("--radius", "r", "sphere radius (default 1)", [&opt](const std::string& v) {
+        NumberParse np = parse_number(v, opt.numbers);
+        if (!np.ok) return "--radius '" + v + "': " + np.error;
+        opt.single_query.radius = np.value;
+        return std::string();
+    });
+    app.flag("--example", opt.example, std::string("") + "the built-in example (reflects, exact, shadowed, grazing,\n" +
+                                           "pole, invalid)");
+    app.add_format(opt.format);
+    app.add_output(opt.output);
+    app.check([&app, &opt] {
+        const bool have_s = app.given("--S"), have_l = app.given("--L");
+        if (have_s != have_l) return std::string(have_s ? "--S needs --L" : "--L needs --S");
+        if ((app.given("--center") || app.given("--radius")) && !have_s)
+            return std::string("--center and --radius need --S and --L");
+        opt.single = have_s;
+        const int sources = (app.given("FILE") ? 1 : 0) + (opt.example ? 1 : 0) + (opt.single ? 1 : 0);
+        if (sources > 1) return std::string("give only one input: FILE, --example, or --S/--L");
+        if (opt.file == "-") opt.file.clear();
+        return std::string();
+    });
 }
 
-int usage_error(const char* command, const std::string& message) {
-    std::fprintf(stderr, "alhazen %s: %s\nTry 'alhazen %s --help'.\n", command, message.c_str(), command);
-    return exit_usage;
-}
-
-int start_command(int argc, char** argv, const OptionSpec& spec, const char* help, Options& opt,
-                  RecordSource& source) {
+int start_command(App& app, int argc, char** argv, Options& opt, RecordSource& source, formats::OutputFile& out) {
+    if (int rc = app.parse(argc, argv); rc >= 0) return rc;
     std::string error;
-    if (!parse_options(argc, argv, spec, opt, error)) return usage_error(spec.command, error);
-    if (opt.help) {
-        std::fputs(help, stdout);
-        return exit_ok;
-    }
-    if (opt.version) {
-        std::printf("alhazen %s (output format version %d)\n", version(), formats::output_format_version);
-        return exit_ok;
-    }
-    if (!source.open(opt, error)) {
-        std::fprintf(stderr, "alhazen %s: %s\n", spec.command, error.c_str());
-        return exit_usage;
-    }
+    if (!source.open(opt, error)) return app.fail(error, exit_usage);
+    if (!app.open_output(out, opt.output)) return exit_failure;
     return -1;
 }
 
@@ -241,11 +126,13 @@ bool RecordSource::open(const Options& opt, std::string& error) {
     if (opt.example) {
         text_.str(example_input());
         reader_ = std::make_unique<formats::RecordReader>(text_);
+        reader_->set_number_mode(opt.numbers);
         return true;
     }
     if (opt.file.empty()) {
         std::ios::sync_with_stdio(false);
         reader_ = std::make_unique<formats::RecordReader>(std::cin);
+        reader_->set_number_mode(opt.numbers);
         return true;
     }
     file_.open(opt.file, std::ios::in | std::ios::binary);
@@ -254,6 +141,7 @@ bool RecordSource::open(const Options& opt, std::string& error) {
         return false;
     }
     reader_ = std::make_unique<formats::RecordReader>(file_);
+    reader_->set_number_mode(opt.numbers);
     return true;
 }
 
@@ -290,11 +178,6 @@ std::size_t query_bytes(const Query& q) {
     for (const auto& v : q.center) add(v);
     add(q.radius);
     return n;
-}
-
-bool write_out(const std::string& text) {
-    if (text.empty()) return true;
-    return std::fwrite(text.data(), 1, text.size(), stdout) == text.size();
 }
 
 }  // namespace alhazen::cli

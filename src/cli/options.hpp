@@ -1,10 +1,12 @@
-// Option parsing and input sources shared by `solve` and `classify`
-// (docs/cli.md).  Hand-written: the grammar is small, and a dependency-free
-// parser keeps the error messages under our control.
-//
-// Accepted forms: `--name value`, `--name=value`, flags `--name`, one
-// positional FILE ("-" is standard input), and `--` ending the options.
-// Anything else is a usage error (exit code 2).
+// The record input shared by `solve` and `classify` (docs/cli.md,
+// "Options"): the options that select the input (FILE, --S/--L/--center/
+// --radius, --example), --format and --output, declared on the command's
+// App (src/cli/app.hpp), and the source that yields the records in bounded
+// batches.
+// Degenerate cases (usage errors, exit 2): --S without --L (and vice versa),
+// --center/--radius without --S/--L, more than one input (FILE, --example,
+// --S/--L), a point that is not exactly three comma-separated numbers, a
+// single-query option given twice.
 #pragma once
 
 #include <cstdint>
@@ -21,33 +23,23 @@
 
 namespace alhazen::cli {
 
-
-/// What a command accepts beyond the common input options.
-struct OptionSpec {
-    const char* command;  ///< "solve" or "classify"
-    bool solve_options;   ///< --bits, --path, --threads, --algebraic
-};
-
-/// The parsed command line.
+/// The parsed command line of solve/classify.
 struct Options {
-    bool help = false;
-    bool version = false;
-    std::string file;             ///< empty: standard input
+    std::string file;             ///< empty or "-": standard input
     bool example = false;         ///< --example: the built-in example
     bool single = false;          ///< --S/--L given: one query from the options
     Query single_query{};
     Format format = Format::jsonl;
+    std::string output = "-";     ///< --output FILE ("-" = standard output)
     SolveOptions solve{};
     Path path = Path::certified;
     unsigned threads = 0;         ///< 0: all cores
+    NumberMode numbers = NumberMode::exact;  ///< --numbers exact|double
 };
 
-/// Parses argv (argv[0] is the command name); returns false and sets
-/// `error` to a one-line reason on a usage error.
-bool parse_options(int argc, char** argv, const OptionSpec& spec, Options& out, std::string& error);
-
-/// Prints "alhazen CMD: message" and a pointer to --help on stderr; returns exit_usage.
-int usage_error(const char* command, const std::string& message);
+/// Declares FILE, --S, --L, --center, --radius, --example, --numbers,
+/// --format and --output on `app`, stored in `opt`, with the checks listed above.
+void add_record_options(App& app, Options& opt);
 
 /// The built-in example input of `--example` (records with comments).
 const char* example_input();
@@ -80,13 +72,11 @@ private:
 /// (used to bound the memory of a batch).
 std::size_t query_bytes(const Query& q);
 
-/// The common start of `solve` and `classify`: parses the options, answers
-/// --help (with `help`) and --version, and opens the input.  Returns -1 when
-/// the command should go on, or else the exit code to return.
-int start_command(int argc, char** argv, const OptionSpec& spec, const char* help, Options& opt,
-                  RecordSource& source);
+/// The common start of `solve` and `classify` after their options are
+/// declared: parses (help, version and usage errors answered by `app`),
+/// opens the input and `out`.  Returns -1 when the command should go on,
+/// or else the exit code to return.
+int start_command(App& app, int argc, char** argv, Options& opt, RecordSource& source, formats::OutputFile& out);
 
-/// Writes `text` to standard output; returns false on a write error.
-bool write_out(const std::string& text);
 
 }  // namespace alhazen::cli

@@ -142,7 +142,7 @@ BOOST_AUTO_TEST_CASE(usage_errors_exit_2) {
                           Case{"solve --S 2,0,0 --L 0,abc,0", "--L component 2 'abc': not a number"},
                           Case{"solve --S 2,0,0 --L 0,2,0 --radius 1/0", "--radius '1/0': division by zero"},
                           Case{"solve --example --S 2,0,0 --L 0,2,0", "give only one input"},
-                          Case{"solve a b", "more than one input file"},
+                          Case{"solve a b", "unexpected argument 'b'"},
                           Case{"solve --example=yes", "option --example takes no value"},
                           Case{"classify --bits 10", "unknown option '--bits'"},
                           Case{"solve /nonexistent/file", "cannot open '/nonexistent/file'"}}) {

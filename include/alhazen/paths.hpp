@@ -12,9 +12,10 @@ namespace alhazen {
 
 /// The answer of the fast path: the classification is exact (filtered
 /// predicates with exact fallback); N is a double approximation whose error
-/// bound is stated in docs/paths.md.  n is valid only when status == reflects;
-/// it is finite unless a coordinate of the exact N lies beyond the binary64
-/// range (then that coordinate is the correctly rounded +-infinity).
+/// bound is stated in docs/paths.md.  n is valid only when status == reflects
+/// and is then always finite (a visible N has N_x - C_x <= max(S_x - C_x,
+/// L_x - C_x), and likewise for y and z, so |N_i| <= DBL_MAX for binary64
+/// inputs; docs/numeric.md, "Infinities").
 struct FastResult {
     Classification classification;
     std::array<double, 3> n{};

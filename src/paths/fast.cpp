@@ -132,8 +132,8 @@ ALHAZEN_INLINE FastResult fast_kernel(const DoubleQuery& q) {
         const bool good = finite3(out.n) && rf.converged && selection_holds(fv, e.r, rf.x.h, rf.y.h);
         if (!good) exact_fallback(q, out.n);
     }
-    // A finite N can round to an infinity only through the exact path (|N_i|
-    // beyond DBL_MAX), which then is the correct rounding.
+    // A non-finite approximation (overflow inside the double method): the
+    // exact path's N, finite for binary64 inputs (paths.hpp, FastResult).
     if (!finite3(out.n)) exact_fallback(q, out.n);
     return out;
 }

@@ -8,7 +8,11 @@
 //    rounded exact N);
 //  - the FMA and the portable instantiations both satisfy the bound;
 //  - solve_fast_batch gives the same answers for 1 and 2 threads;
-//  - the seed's method (baseline of the bench) reproduces its documented gaps.
+//  - the seed's method (baseline of the bench) reproduces its documented gaps;
+//  - NaN / infinite inputs throw the same std::invalid_argument naming the field on the
+//    fast and certified paths (and an invalid_argument on the exact path and classify);
+//  - when the exact fallback fails (a 1-byte resource budget), solve_fast throws and never
+//    returns an answer other than its unconstrained one.
 // The error distribution per family is printed.
 #define BOOST_TEST_MODULE paths_fast
 #include <boost/test/unit_test.hpp>
@@ -16,13 +20,18 @@
 #include <gmpxx.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <stdexcept>
 #include <vector>
 
 #include "alhazen/alhazen.hpp"
+#if __has_include("core/resources.hpp")
+#include "core/resources.hpp"
+#endif
 #include "datasets/families.hpp"
 #include "paths/paths_internal.hpp"
 #include "support/exact_input.hpp"
@@ -191,12 +200,113 @@ BOOST_AUTO_TEST_CASE(fast_batch_is_thread_independent) {
     }
 }
 
-BOOST_AUTO_TEST_CASE(fast_handles_nonfinite_input_without_crashing) {
+// NaN and infinite inputs are treated the same on every path: the
+// documented std::invalid_argument naming the field (require_finite),
+// never a status.  Expected messages written by hand.
+BOOST_AUTO_TEST_CASE(nonfinite_inputs_throw_the_same_named_error_on_every_path) {
+    const char* names[10] = {"sx", "sy", "sz", "lx", "ly", "lz", "cx", "cy", "cz", "r"};
+    const double bad[3] = {NAN, INFINITY, -INFINITY};
+    const char* bad_text[3] = {"NaN", "+infinity", "-infinity"};
+    for (int field = 0; field < 10; ++field) {
+        for (int k = 0; k < 3; ++k) {
+            DoubleQuery q;
+            q.s = {2.0, 0.0, 0.0};
+            q.l = {0.0, 3.0, 0.0};
+            double* slot[10] = {&q.s[0], &q.s[1], &q.s[2], &q.l[0], &q.l[1], &q.l[2],
+                                &q.center[0], &q.center[1], &q.center[2], &q.radius};
+            *slot[field] = bad[k];
+            const std::string expected =
+                std::string("input ") + names[field] + " is " + bad_text[k] + " (every input must be finite)";
+            BOOST_TEST_INFO("field " << names[field] << " = " << bad_text[k]);
+            const Query qq = to_query(q);
+            BOOST_TEST(!qq.s[0].is_finite() + !qq.s[1].is_finite() + !qq.s[2].is_finite() + !qq.l[0].is_finite() +
+                           !qq.l[1].is_finite() + !qq.l[2].is_finite() + !qq.center[0].is_finite() +
+                           !qq.center[1].is_finite() + !qq.center[2].is_finite() + !qq.radius.is_finite() ==
+                       1);
+            auto message_of = [](auto&& call) -> std::string {
+                try {
+                    call();
+                } catch (const std::invalid_argument& e) {
+                    return e.what();
+                } catch (...) {
+                    return "another exception";
+                }
+                return "no exception";
+            };
+            BOOST_TEST(message_of([&] { (void)solve_fast(q); }) == expected);
+            BOOST_TEST(message_of([&] { (void)solve_certified(qq); }) == expected);
+            BOOST_TEST(message_of([&] { (void)solve(qq, Path::fast); }) == expected);
+            BOOST_TEST(message_of([&] { (void)solve(qq, Path::certified); }) == expected);
+            // The exact path and classify: the same exception type (their entry
+            // checks are in src/core; the message names the field there too
+            // once require_finite is their first statement).
+            const std::string me = message_of([&] { (void)solve_exact(qq); });
+            const std::string mc = message_of([&] { (void)classify(qq); });
+            BOOST_TEST((me != "no exception" && me != "another exception"));
+            BOOST_TEST((mc != "no exception" && mc != "another exception"));
+            BOOST_TEST(message_of([&] { require_finite(qq); }) == expected);
+            BOOST_TEST(message_of([&] { require_finite(q); }) == expected);
+        }
+    }
+}
+
+#if __has_include("core/resources.hpp")
+// Failures are values, never invented answers: with a per-record budget so
+// small that every exact computation fails, solve_fast either returns the
+// answer it gives without the limit (it needed no exact arithmetic) or
+// throws the exact path's error; it never returns some other N (before, it
+// returned N = C).  Inputs from the families that need the exact fallback.
+BOOST_AUTO_TEST_CASE(fast_never_invents_an_answer_when_the_exact_fallback_fails) {
+    const std::uint64_t seed = alhazen_test::test_seed("fast_never_invents_an_answer", 0xfa11);
+    std::size_t threw = 0, answered = 0;
+    for (datasets::Family f : datasets::all_families()) {
+        for (int i = 0; i < 12; ++i) {
+            const DoubleQuery dq = datasets::make_case(f, seed, static_cast<std::uint64_t>(i));
+            const FastResult ref = solve_fast(dq);
+            bool failed = false;
+            FastResult got;
+            {
+                core::BudgetLimitsForTest tiny(1, 1);
+                try {
+                    got = solve_fast(dq);
+                } catch (const std::exception&) {
+                    failed = true;
+                }
+            }
+            if (failed) {
+                ++threw;
+                continue;
+            }
+            ++answered;
+            BOOST_TEST_INFO("family " << datasets::family_name(f) << " case " << i);
+            BOOST_TEST(static_cast<int>(got.classification.status) == static_cast<int>(ref.classification.status));
+            BOOST_TEST(got.classification.flags.bits == ref.classification.flags.bits);
+            BOOST_TEST(std::memcmp(got.n.data(), ref.n.data(), sizeof ref.n) == 0);
+        }
+    }
+    std::printf("fast under a 1-byte exact budget: %zu answered as without it, %zu threw\n", answered, threw);
+    BOOST_TEST(threw > 0u);     // some inputs do need the exact fallback ...
+    BOOST_TEST(answered > 0u);  // ... and most do not
+}
+#endif
+
+// The fast path's N is finite for binary64 inputs (a visible N has N_x -
+// C_x <= max(S_x - C_x, L_x - C_x), so |N_i| <= DBL_MAX), even at the top of
+// the range: S and L at DBL_MAX.
+BOOST_AUTO_TEST_CASE(fast_n_is_finite_at_the_top_of_the_range) {
     DoubleQuery q;
-    q.s = {NAN, 0.0, 2.0};
-    q.l = {0.0, 3.0, 0.0};
-    const FastResult r = solve_fast(q);
-    BOOST_TEST(static_cast<int>(r.classification.status) == static_cast<int>(Status::invalid));
+    q.s = {DBL_MAX, 0x1.fp+1023, 0.0};
+    q.l = {DBL_MAX, 0.0, 0x1.fp+1023};
+    q.center = {0x1p+1023, 0x1p+1022, 0x1p+1022};
+    q.radius = 0x1p+1021;
+    const Result e = solve_exact(to_query(q));
+    BOOST_TEST_REQUIRE(static_cast<int>(e.classification.status) == static_cast<int>(Status::reflects));
+    const FastResult f = solve_fast(q);
+    for (int i = 0; i < 3; ++i) {
+        BOOST_TEST(std::isfinite(f.n[i]));
+        BOOST_TEST(std::isfinite(e.n[i]));
+        BOOST_TEST(ulp_distance(f.n[i], e.n[i]) <= 1);
+    }
 }
 
 BOOST_AUTO_TEST_CASE(seed_method_reproduces_its_documented_gaps) {

@@ -2,10 +2,15 @@
 //
 // Umbrella header.  Contracts follow the style "Returns … guaranteed …";
 // every outcome is a named Status/Flag documented in docs/classification.md.
-// Errors are values (Status::invalid, NumberParse::error) or the documented
-// exception std::invalid_argument for contract violations (a Number built
-// from NaN or an infinity, bits outside [1, max_bits], a non-binary64 input
-// on the fast path).  std::logic_error means an internal inconsistency that
+// Errors are values (Status::invalid, NumberParse::error, Result::error in
+// batches) or the documented exception std::invalid_argument for contract
+// violations: a NaN or infinite input (a Number or DoubleQuery built from
+// one), the same on every path (solve_exact, solve_certified, solve_fast,
+// classify): "input sx is NaN (every input must be finite)", naming the
+// field (require_finite, types.hpp; docs/numeric.md, "Non-finite inputs");
+// bits outside [1, max_bits]; a non-binary64 input on the fast path.  No
+// path ever returns an N it did not compute: an internal failure (its exact
+// fallback's std::bad_alloc or resource limit) is thrown, not answered.  std::logic_error means an internal inconsistency that
 // the proofs exclude (e.g. two candidate roots passing the selection rule):
 // a bug to report, never observed in the tests.  std::bad_alloc may escape
 // on exhausted memory.

@@ -255,12 +255,37 @@ bool write_stdout(const std::string& text) {
     return std::fflush(stdout) == 0 && ok && !std::ferror(stdout);
 }
 
-bool write_streaming(formats::OutputFile& out, const std::string& text) {
-    if (!out.write(text)) return false;
-    if (out.kind() == formats::OutputFile::Kind::atomic_replace) return true;
-    std::FILE* f = out.stream();
-    return f && std::fflush(f) == 0 && !std::ferror(f);
+Output::Output(const App& app) : app_(app), file_(std::make_unique<formats::OutputFile>()) {}
+
+Output::~Output() = default;
+
+bool Output::open(const std::string& path) {
+    errno_ = 0;
+    return app_.open_output(*file_, path);
 }
+
+bool Output::write(const std::string& text) {
+    if (errno_ || !file_->write(text)) return false;
+    if (file_->kind() == formats::OutputFile::Kind::atomic_replace) return true;
+    std::FILE* f = file_->stream();
+    errno = 0;
+    if (f && std::fflush(f) == 0 && !std::ferror(f)) return true;
+    errno_ = errno ? errno : EIO;
+    return false;
+}
+
+bool Output::finish() {
+    if (errno_) {
+        const std::string name =
+            file_->kind() == formats::OutputFile::Kind::standard_output ? "standard output" : "'" + file_->path() + "'";
+        file_->abort();
+        app_.fail("write error on " + name + ": " + std::strerror(errno_));
+        return false;
+    }
+    return app_.finish_output(*file_);
+}
+
+void Output::abort() noexcept { file_->abort(); }
 
 bool App::open_output(formats::OutputFile& out, const std::string& path) const {
     std::string error;

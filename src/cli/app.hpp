@@ -235,9 +235,41 @@ private:
 /// (fwrite, then fflush); false on a write error.
 bool write_stdout(const std::string& text);
 
-/// Writes `text` to `out` and, when `out` is a stream someone may be
-/// reading as it comes (standard output, a FIFO, a device), flushes it;
-/// returns false on a write error (then reported by out's commit()).
-bool write_streaming(formats::OutputFile& out, const std::string& text);
+/// A command's output (--output FILE, "-" = standard output) written through
+/// formats::OutputFile, with every error reported in the command's style.
+/// write() flushes when the target is read as it comes (standard output, a
+/// FIFO, a device) so that answers stream; an atomic regular file is only
+/// published by finish().
+class Output {
+public:
+    explicit Output(const App& app);
+    ~Output();
+    Output(const Output&) = delete;
+    Output& operator=(const Output&) = delete;
+
+    /// Returns true when `path` is open; otherwise prints "alhazen CMD:
+    /// <reason naming the path>" and returns false.
+    bool open(const std::string& path);
+
+    /// Returns true when `text` was handed on (and flushed for a stream);
+    /// false from the first write error on (reported by finish()).
+    bool write(const std::string& text);
+
+    /// Returns true when every byte reached the target (for a regular file:
+    /// fsynced and renamed over it); otherwise prints "alhazen CMD: write
+    /// error on <name>: <strerror>" and returns false (the temporary removed).
+    bool finish();
+
+    /// Drops the output (a regular file's target is left as it was).
+    void abort() noexcept;
+
+    /// Returns the underlying file (for writers that take a FILE*).
+    formats::OutputFile& file() { return *file_; }
+
+private:
+    const App& app_;
+    std::unique_ptr<formats::OutputFile> file_;
+    int errno_ = 0;  // first flush error of a stream
+};
 
 }  // namespace alhazen::cli

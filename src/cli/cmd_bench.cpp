@@ -30,7 +30,6 @@
 #include "cli/app.hpp"
 #include "cli/command.hpp"
 #include "core/parallel.hpp"
-#include "formats/output_file.hpp"
 #include "datasets/families.hpp"
 #include "paths/paths_internal.hpp"
 
@@ -117,10 +116,10 @@ int run(int argc, char** argv) {
     if (!datasets::parse_family_list(fam_list, fams, err)) return app.usage_error(err);
     // The batch figures use the resolved thread count (0 = all cores, capped).
     const unsigned batch_threads = parallel::resolve_threads(threads, std::size_t(-1));
-    formats::OutputFile out;
-    if (!app.open_output(out, output)) return exit_failure;
+    Output out(app);
+    if (!out.open(output)) return exit_failure;
     bool write_ok = true;
-    auto emit = [&](const std::string& text) { write_ok = write_ok && write_streaming(out, text); };
+    auto emit = [&](const std::string& text) { write_ok = write_ok && out.write(text); };
     emit(format("alhazen bench: %llu queries/family (exact and errors: %llu), seed %llu, medians of %llu runs, "
                 "batch threads %u\n",
                 static_cast<unsigned long long>(count), static_cast<unsigned long long>(std::min(exact_count, count)),
@@ -210,7 +209,7 @@ int run(int argc, char** argv) {
                     ef.summary().c_str(), ef.mis, es.summary().c_str(), es.mis, median(t_fb1) / median(t_fbT),
                     median(t_cb1) / median(t_cbT)));
     }
-    if (!app.finish_output(out)) return exit_failure;
+    if (!out.finish()) return exit_failure;
     return exit_ok;
 }
 

@@ -14,7 +14,6 @@
 #include "cli/command.hpp"
 #include "cli/options.hpp"
 #include "core/parallel.hpp"
-#include "formats/output_file.hpp"
 
 namespace alhazen::cli {
 
@@ -50,12 +49,12 @@ int run_classify(int argc, char** argv) {
     app.add_threads(opt.threads);
     app.set_epilog(classify_epilog);
     RecordSource source;
-    formats::OutputFile out;
+    Output out(app);
     if (int rc = start_command(app, argc, argv, opt, source, out); rc >= 0) return rc;
     const bool csv = opt.format == Format::csv;
     const std::size_t columns = formats::classification_csv_columns().size();
     bool any_error = false;
-    bool write_ok = !csv || write_streaming(out, formats::csv_header({"line"}, formats::classification_csv_columns()) + "\n");
+    bool write_ok = !csv || out.write(formats::csv_header({"line"}, formats::classification_csv_columns()) + "\n");
     std::vector<formats::Record> batch;
     std::vector<Classification> cls;
     std::string text;
@@ -94,13 +93,13 @@ int run_classify(int argc, char** argv) {
             }
             text.push_back('\n');
         }
-        write_ok = write_streaming(out, text);
+        write_ok = out.write(text);
     }
     if (std::string e = source.read_error(); !e.empty() && write_ok) {
         out.abort();
         return app.fail(e, exit_usage);
     }
-    if (!app.finish_output(out)) return exit_failure;
+    if (!out.finish()) return exit_failure;
     return any_error ? exit_record_errors : exit_ok;
 }
 

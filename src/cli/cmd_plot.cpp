@@ -18,7 +18,6 @@
 #include "cli/command.hpp"
 #include "datasets/plot.hpp"
 #include "datasets/verify_io.hpp"
-#include "formats/output_file.hpp"
 
 namespace alhazen::cli {
 
@@ -163,12 +162,8 @@ int run_plot(int argc, char** argv) {
     });
     if (int rc = app.parse(argc, argv); rc >= 0) return rc;
     const bool custom_plane = app.given("--origin"), custom_extent = app.given("--extent");
-    formats::OutputFile out;
-    auto write_svg = [&](const std::string& svg) {
-        if (!app.open_output(out, output)) return false;
-        out.write(svg);
-        return app.finish_output(out);
-    };
+    Output out(app);
+    auto write_svg = [&](const std::string& svg) { return out.open(output) && (out.write(svg), out.finish()); };
     // The plotters refuse (std::invalid_argument) an input whose nearest
     // double is not finite: a usage error naming the input, exit 2.
     try {

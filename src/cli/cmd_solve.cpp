@@ -19,7 +19,6 @@
 
 #include "cli/command.hpp"
 #include "cli/options.hpp"
-#include "formats/output_file.hpp"
 
 namespace alhazen::cli {
 
@@ -65,14 +64,14 @@ int run_solve(int argc, char** argv) {
     app.flag("--algebraic", opt.solve.want_algebraic, "add the algebraic description of N");
     app.set_epilog(solve_epilog);
     RecordSource source;
-    formats::OutputFile out;
+    Output out(app);
     if (int rc = start_command(app, argc, argv, opt, source, out); rc >= 0) return rc;
     const bool csv = opt.format == Format::csv;
     const bool with_enclosure = opt.path != Path::fast;
     opt.solve.want_enclosure = with_enclosure;
     const std::size_t columns = formats::result_csv_columns().size();
     bool any_error = false;
-    bool write_ok = !csv || write_streaming(out, formats::csv_header({"line"}, formats::result_csv_columns()) + "\n");
+    bool write_ok = !csv || out.write(formats::csv_header({"line"}, formats::result_csv_columns()) + "\n");
 
     std::vector<formats::Record> batch;
     std::vector<Query> queries;
@@ -121,7 +120,7 @@ int run_solve(int argc, char** argv) {
             text.push_back('\n');
             if (slot[i] == std::size_t(-1)) any_error = true;
         }
-        write_ok = write_streaming(out, text);
+        write_ok = out.write(text);
     }
     // A write error ends the run at once (the rest could not be written);
     // commit() reports it, naming the output.  After a read error a regular
@@ -130,7 +129,7 @@ int run_solve(int argc, char** argv) {
         out.abort();
         return app.fail(e, exit_usage);
     }
-    if (!app.finish_output(out)) return exit_failure;
+    if (!out.finish()) return exit_failure;
     return any_error ? exit_record_errors : exit_ok;
 }
 

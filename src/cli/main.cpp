@@ -8,8 +8,7 @@
 // unknown command or top-level option is a usage error in the one style
 // "alhazen: <reason> (see 'alhazen --help')" (exit 2); a write error while
 // printing help is exit 1; an exception escaping a command is reported
-// with exit 1 (never std::terminate).  SIGPIPE is ignored (except for verify, which
-// runs user programs that should see the default disposition), so a closed
+// with exit 1 (never std::terminate).  SIGPIPE is ignored, so a closed
 // reader is a write error reported with exit 1, not a silent death.
 #include <algorithm>
 #include <cerrno>
@@ -91,6 +90,10 @@ int run(const alhazen::cli::Command& c, int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // A closed reader is a write error (EPIPE) reported with exit 1.  An
+    // ignored SIGPIPE is inherited across exec: verify's --run resets it to
+    // the default in the user's program (src/datasets/verify_run.cpp).
+    std::signal(SIGPIPE, SIG_IGN);
     if (argc < 2) {
         std::fputs(usage_text().c_str(), stderr);
         return 2;
@@ -103,7 +106,6 @@ int main(int argc, char** argv) {
         if (argc > 3) return usage("help takes one command name");
         const auto* c = find(argv[2]);
         if (!c) return usage("unknown command '" + std::string(argv[2]) + "'");
-        if (std::strcmp(c->name, "verify") != 0) std::signal(SIGPIPE, SIG_IGN);
         char name[64], help[] = "--help";
         std::snprintf(name, sizeof name, "%s", c->name);
         char* args[] = {name, help, nullptr};
@@ -112,6 +114,5 @@ int main(int argc, char** argv) {
     if (word.size() > 1 && word[0] == '-') return usage("unknown option '" + word + "'");
     const auto* c = find(word);
     if (!c) return usage("unknown command '" + word + "'");
-    if (word != "verify") std::signal(SIGPIPE, SIG_IGN);
     return run(*c, argc - 1, argv + 1);
 }

@@ -8,8 +8,6 @@
 // opened (exit 2, naming the file and strerror).
 #include "cli/options.hpp"
 
-#include "formats/output_file.hpp"
-
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -91,11 +89,11 @@ void add_record_options(App& app, Options& opt) {
     });
 }
 
-int start_command(App& app, int argc, char** argv, Options& opt, RecordSource& source, formats::OutputFile& out) {
+int start_command(App& app, int argc, char** argv, Options& opt, RecordSource& source, Output& out) {
     if (int rc = app.parse(argc, argv); rc >= 0) return rc;
     std::string error;
     if (!source.open(opt, error)) return app.fail(error, exit_usage);
-    if (!app.open_output(out, opt.output)) return exit_failure;
+    if (!out.open(opt.output)) return exit_failure;
     return -1;
 }
 

@@ -76,7 +76,7 @@ std::size_t query_bytes(const Query& q);
 /// declared: parses (help, version and usage errors answered by `app`),
 /// opens the input and `out`.  Returns -1 when the command should go on,
 /// or else the exit code to return.
-int start_command(App& app, int argc, char** argv, Options& opt, RecordSource& source, formats::OutputFile& out);
+int start_command(App& app, int argc, char** argv, Options& opt, RecordSource& source, Output& out);
 
 
 }  // namespace alhazen::cli

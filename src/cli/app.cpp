@@ -240,8 +240,12 @@ std::string App::help() const {
 }
 
 int App::usage_error(const std::string& reason) const {
-    std::fprintf(stderr, "alhazen %s: %s (see 'alhazen %s --help')\n", command_.c_str(), reason.c_str(),
-                 command_.c_str());
+    // A reason that carries its own "(see '...')" (the family parser's) keeps
+    // it as "; see '...'", so the line ends with exactly one "(see ...)".
+    std::string r = reason;
+    if (auto p = r.rfind(" (see '"); p != std::string::npos && r.size() >= 2 && r.compare(r.size() - 2, 2, "')") == 0)
+        r = r.substr(0, p) + "; see " + r.substr(p + 6, r.size() - p - 7);
+    std::fprintf(stderr, "alhazen %s: %s (see 'alhazen %s --help')\n", command_.c_str(), r.c_str(), command_.c_str());
     return exit_usage;
 }
 

@@ -37,14 +37,6 @@ const char* const generate_epilog =
     "Record format: docs/datasets.md (schema version 1).\n"
     "Exit status: 0 success; 1 a record failed or a write error; 2 usage error.\n";
 
-// Rewrites the family parser's "... (see 'alhazen generate --list-families')"
-// so that the usage error carries one "(see ...)" only.
-std::string family_error(std::string e) {
-    if (auto p = e.find(" (see '"); p != std::string::npos && !e.empty() && e.back() == ')')
-        e = e.substr(0, p) + "; " + e.substr(p + 6, e.size() - p - 7) + " lists them";
-    return e;
-}
-
 // Reads "K/N" with 1 <= K <= N <= 2^32.
 std::string parse_shard(const std::string& v, std::uint64_t& k, std::uint64_t& n) {
     const std::string reason = "--shard must be K/N with 1 <= K <= N <= 4294967296, got '" + v + "'";
@@ -82,7 +74,7 @@ int run_generate(int argc, char** argv) {
                "near, exact); default all; see --list-families",
                [&opt](const std::string& v) {
                    std::string err;
-                   return datasets::parse_family_list(v, opt.families, err) ? std::string() : family_error(err);
+                   return datasets::parse_family_list(v, opt.families, err) ? std::string() : err;
                });
     app.flag("--list-families", list, "print the families and exit");
     app.add_format(opt.format);

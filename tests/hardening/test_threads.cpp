@@ -4,7 +4,10 @@
 // computed single-threaded before the threads start (deterministic
 // comparison; under the `tsan` preset ThreadSanitizer also checks that no
 // two threads touch shared memory without synchronisation).  solve_batch
-// with 1, 2 and 8 threads must give identical results.
+// with 1, 2, 8 and 1000 threads (capped at max_threads = 256 by the worker
+// pool, src/core/parallel.hpp) must give identical results, and so must
+// concurrent solve_batch calls (each starts its own workers).  The pool
+// itself (caps, thread start failures) is tests/hardening/test_pool.cpp.
 //
 // The queries cover the code paths with internal state worth racing on:
 // generic irrational N (root isolation with CGAL, whose algebraic reals
@@ -205,16 +208,19 @@ BOOST_AUTO_TEST_CASE(solve_batch_is_independent_of_thread_count) {
     std::vector<Query> fixed = fixed_queries();
     for (std::size_t i = 0; i < fixed.size(); ++i) qs.insert(qs.begin() + static_cast<long>(i * 37 % qs.size()), fixed[i]);
     for (Path path : {Path::certified, Path::exact}) {
-        CertifiedStats s1, s2, s8;
+        CertifiedStats s1, s2, s8, sk;
         std::vector<Result> r1 = solve_batch(qs, path, {}, 1, &s1);
         std::vector<Result> r2 = solve_batch(qs, path, {}, 2, &s2);
         std::vector<Result> r8 = solve_batch(qs, path, {}, 8, &s8);
+        std::vector<Result> rk = solve_batch(qs, path, {}, 1000, &sk);  // capped at 256 workers
         BOOST_REQUIRE(r1.size() == qs.size());
         BOOST_REQUIRE(r2.size() == qs.size());
         BOOST_REQUIRE(r8.size() == qs.size());
+        BOOST_REQUIRE(rk.size() == qs.size());
         std::size_t diff = 0;
         for (std::size_t i = 0; i < qs.size(); ++i) {
-            diff += !same_result(r1[i], r2[i]) || !same_result(r1[i], r8[i]);
+            diff += !same_result(r1[i], r2[i]) || !same_result(r1[i], r8[i]) || !same_result(r1[i], rk[i]);
+            diff += !r1[i].error.empty();
             // Each slot holds the answer to its own query.
             if (i % 50 == 0) diff += !same_result(r1[i], solve(qs[i], path));
         }
@@ -222,6 +228,18 @@ BOOST_AUTO_TEST_CASE(solve_batch_is_independent_of_thread_count) {
         BOOST_TEST(s1.queries == s2.queries);
         BOOST_TEST(s1.queries == s8.queries);
         BOOST_TEST(s1.solve_fallbacks == s8.solve_fallbacks);
+        BOOST_TEST(s1.queries == sk.queries);
+    }
+    {
+        // Two batches at once, from two threads of the caller, each with 4 workers.
+        std::vector<Result> a, b;
+        std::thread other([&] { a = solve_batch(qs, Path::certified, {}, 4); });
+        b = solve_batch(qs, Path::certified, {}, 4);
+        other.join();
+        std::vector<Result> ref = solve_batch(qs, Path::certified, {}, 1);
+        std::size_t diff = 0;
+        for (std::size_t i = 0; i < qs.size(); ++i) diff += !same_result(a[i], ref[i]) || !same_result(b[i], ref[i]);
+        BOOST_TEST(diff == 0u, "concurrent batches: " << diff << " results differ");
     }
     std::vector<DoubleQuery> dq;
     for (const Query& q : qs) dq.push_back(as_double_query(q));

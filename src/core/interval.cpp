@@ -5,13 +5,23 @@ namespace alhazen::core {
 
 Ival::Ival(mpfr_prec_t prec) {
     mpfr_init2(lo, prec);
-    mpfr_init2(hi, prec);
+    try {
+        mpfr_init2(hi, prec);
+    } catch (...) {
+        mpfr_clear(lo);
+        throw;
+    }
     mpfr_set_zero(lo, 1);
     mpfr_set_zero(hi, 1);
 }
 Ival::Ival(const Ival& o) {
     mpfr_init2(lo, mpfr_get_prec(o.lo));
-    mpfr_init2(hi, mpfr_get_prec(o.hi));
+    try {
+        mpfr_init2(hi, mpfr_get_prec(o.hi));
+    } catch (...) {
+        mpfr_clear(lo);
+        throw;
+    }
     mpfr_set(lo, o.lo, MPFR_RNDD);
     mpfr_set(hi, o.hi, MPFR_RNDU);
 }
@@ -57,10 +67,7 @@ void iv_sub(Ival& r, const Ival& a, const Ival& b) {
 
 void iv_mul(Ival& r, const Ival& a, const Ival& b) {
     mpfr_prec_t p = r.prec();
-    mpfr_t t, lo, hi;
-    mpfr_init2(t, p);
-    mpfr_init2(lo, p);
-    mpfr_init2(hi, p);
+    MpfrVar t(p), lo(p), hi(p);
     // Case on signs is faster, but the four-product rule is simplest and sound.
     mpfr_mul(lo, a.lo, b.lo, MPFR_RNDD);
     mpfr_mul(hi, a.lo, b.lo, MPFR_RNDU);
@@ -78,18 +85,12 @@ void iv_mul(Ival& r, const Ival& a, const Ival& b) {
     mpfr_max(hi, hi, t, MPFR_RNDU);
     mpfr_swap(r.lo, lo);
     mpfr_swap(r.hi, hi);
-    mpfr_clear(t);
-    mpfr_clear(lo);
-    mpfr_clear(hi);
 }
 
 bool iv_div(Ival& r, const Ival& a, const Ival& b) {
     if (mpfr_sgn(b.lo) <= 0 && mpfr_sgn(b.hi) >= 0) return false;
     mpfr_prec_t p = r.prec();
-    mpfr_t t, lo, hi;
-    mpfr_init2(t, p);
-    mpfr_init2(lo, p);
-    mpfr_init2(hi, p);
+    MpfrVar t(p), lo(p), hi(p);
     mpfr_div(lo, a.lo, b.lo, MPFR_RNDD);
     mpfr_div(hi, a.lo, b.lo, MPFR_RNDU);
     mpfr_div(t, a.lo, b.hi, MPFR_RNDD);
@@ -106,9 +107,6 @@ bool iv_div(Ival& r, const Ival& a, const Ival& b) {
     mpfr_max(hi, hi, t, MPFR_RNDU);
     mpfr_swap(r.lo, lo);
     mpfr_swap(r.hi, hi);
-    mpfr_clear(t);
-    mpfr_clear(lo);
-    mpfr_clear(hi);
     return true;
 }
 

@@ -16,6 +16,20 @@
 
 namespace alhazen::core {
 
+/// One MPFR number owned by scope (RAII): cleared on every exit, exceptions
+/// included (a resource limit or std::bad_alloc thrown from inside MPFR).
+class MpfrVar {
+public:
+    explicit MpfrVar(mpfr_prec_t prec) { mpfr_init2(v_, prec); }
+    ~MpfrVar() { mpfr_clear(v_); }
+    MpfrVar(const MpfrVar&) = delete;
+    MpfrVar& operator=(const MpfrVar&) = delete;
+    operator mpfr_ptr() const noexcept { return v_; }
+
+private:
+    mutable mpfr_t v_;
+};
+
 class Ival {
 public:
     explicit Ival(mpfr_prec_t prec);

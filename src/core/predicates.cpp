@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "alhazen/alhazen.hpp"
+#include "core/resources.hpp"
 
 namespace alhazen::core {
 
@@ -172,6 +173,7 @@ ZPoly quartic_rz(const Invariants& v) {
 }
 
 ExactClassification classify_detail(const Query& q) {
+    RecordBudget budget;  // resource limits of one record (resources.hpp); nested in solve's
     ExactClassification e;
     e.inv = make_invariants(q);
     Invariants& v = e.inv;

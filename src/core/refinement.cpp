@@ -81,8 +81,7 @@ bool newton_refine(RootBracket& b, long k) {
     // must be representable), then double as Newton's accuracy grows.
     const long wl = std::max(0L, width_log2(b));
     mpfr_prec_t p = std::min<mpfr_prec_t>(std::max<mpfr_prec_t>(64, static_cast<mpfr_prec_t>(wl + mag + 32)), pfinal);
-    mpfr_t z, F, dF, dz;
-    mpfr_inits2(p + 8, z, F, dF, dz, static_cast<mpfr_ptr>(nullptr));
+    MpfrVar z(p + 8), F(p + 8), dF(p + 8), dz(p + 8);
     mpq_class mid = (b.lo + b.hi) / 2;
     mpfr_set_q(z, mid.get_mpq_t(), MPFR_RNDN);
     bool converged = false;
@@ -153,7 +152,6 @@ bool newton_refine(RootBracket& b, long k) {
             b.lo = bq;  // y* > bq
         }
     }
-    mpfr_clears(z, F, dF, dz, static_cast<mpfr_ptr>(nullptr));
     return ok;
 }
 
@@ -444,6 +442,9 @@ std::vector<double> approximate_real_roots(const ZPoly& f, long sigma) {
             if (d == 0.0) break;
             double nx = x - p(x) / d;
             if (!std::isfinite(nx)) break;
+            // A large step means a cluster (p' ~ 0): Aberth's value is the
+            // better centre there; keep it (cluster_brackets shifts to it).
+            if (std::abs(nx - x) > 1e-6 * std::abs(x)) break;
             x = nx;
         }
         cand.emplace_back(rel, x);
@@ -482,11 +483,47 @@ bool certify_bracket(const ZPoly& f, double z, long sigma, RootBracket& out) {
     return false;
 }
 
-std::vector<RootBracket> cluster_brackets(const ZPoly& f, double z, long sigma) { return cluster_brackets(f, z, sigma, 3); }
+namespace {
 
-std::vector<RootBracket> cluster_brackets(const ZPoly& f, double z, long sigma, int depth) {
-    std::vector<RootBracket> out;
-    if (!std::isfinite(z) || z == 0.0 || f.size() < 2) return out;
+constexpr int max_cluster_shifts = 4096;
+
+// The variable s of a shifted polynomial G and the original y:
+// y = off + s 2^-E (E >= 0); G(s) = (positive power of two) f(y), so G and
+// f have the same signs at corresponding points.
+struct ShiftFrame {
+    const ZPoly& top;  // the original f
+    mpq_class off;
+    long E = 0;
+};
+
+mpq_class frame_y(const ShiftFrame& fr, const mpq_class& s) {
+    mpq_class y = s;
+    if (fr.E > 0) mpq_div_2exp(y.get_mpq_t(), y.get_mpq_t(), static_cast<mp_bitcnt_t>(fr.E));
+    return y + fr.off;
+}
+
+// Certified bracket [lo, hi] 2^sigma of a root of f when f's exact signs
+// at the two (dyadic) endpoints differ.
+bool sign_change_bracket(const ZPoly& f, double lo, double hi, long sigma, RootBracket& out) {
+    if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo < hi)) return false;
+    int elo, ehi;
+    double flo = std::frexp(lo, &elo), fhi = std::frexp(hi, &ehi);
+    mpz_class mlo(std::ldexp(flo, 53)), mhi(std::ldexp(fhi, 53));  // exact 53-bit integers
+    long eL = elo - 53 + sigma, eH = ehi - 53 + sigma;
+    int slo = sign_at_dyadic(f, mlo, eL), shi = sign_at_dyadic(f, mhi, eH);
+    if (slo == 0 || shi == 0 || slo == shi) return false;
+    out.f = f;
+    out.lo = dyadic_q(mlo, eL);
+    out.hi = dyadic_q(mhi, eH);
+    out.exact = false;
+    out.sign_lo = slo;
+    return true;
+}
+
+void cluster_rec(const ZPoly& f, const ShiftFrame& fr, double z, long sigma, int depth, int& nodes,
+                 std::vector<RootBracket>& out) {
+    if (!std::isfinite(z) || z == 0.0 || f.size() < 2) return;
+    if (++nodes > max_cluster_shifts) return;
     // c = z 2^sigma = m 2^-k exactly.
     int ez;
     double fz = std::frexp(z, &ez);
@@ -508,39 +545,95 @@ std::vector<RootBracket> cluster_brackets(const ZPoly& f, double z, long sigma, 
             if (j == 0) break;
         }
     while (!G.empty() && sgn(G.back()) == 0) G.pop_back();
-    if (G.size() < 2) return out;
+    if (G.size() < 2) return;
+    // The frame of G: s_parent = (m + s) 2^-k.
+    ShiftFrame sub{fr.top, frame_y(fr, mpq_class(m) / (mpq_class(1) << static_cast<mp_bitcnt_t>(k))), fr.E + k};
     if (sgn(G[0]) == 0) {  // c itself is a root of f: an exact rational root
         RootBracket b;
-        b.f = f;
-        b.lo = b.hi = dyadic_q(m, -k);
+        b.f = fr.top;
+        b.lo = b.hi = sub.off;
         b.exact = true;
         out.push_back(std::move(b));
-        return out;
+        return;
     }
-    const long sg = balancing_exponent(G);
-    const mpq_class cq(m);
-    auto to_y = [&](RootBracket& bs) {  // s-bracket of G -> y-bracket of f
+    auto to_y = [&](const RootBracket& bs) {  // s-bracket of G -> y-bracket of the original f
         RootBracket b;
-        b.f = f;
-        b.lo = bs.lo + cq;
-        b.hi = bs.hi + cq;
-        if (k > 0) {
-            mpq_div_2exp(b.lo.get_mpq_t(), b.lo.get_mpq_t(), static_cast<mp_bitcnt_t>(k));
-            mpq_div_2exp(b.hi.get_mpq_t(), b.hi.get_mpq_t(), static_cast<mp_bitcnt_t>(k));
-        }
+        b.f = fr.top;
+        b.lo = frame_y(sub, bs.lo);
+        b.hi = frame_y(sub, bs.hi);
         b.exact = bs.exact;
-        b.sign_lo = bs.sign_lo;  // G(s) = 2^(kn) f(y): same signs
+        b.sign_lo = bs.sign_lo;  // same signs (positive factor)
         out.push_back(std::move(b));
     };
-    for (double t : approximate_real_roots(G, sg)) {
-        RootBracket bs;
-        if (certify_bracket(G, t, sg, bs)) {
-            to_y(bs);
-        } else if (depth > 0) {
-            // Still a cluster relative to this centre: shift again, closer.
-            for (RootBracket& b2 : cluster_brackets(G, t, sg, depth - 1)) to_y(b2);
+    // The cluster shifted to is the group of G's roots nearest to s = 0:
+    // G's smallest root scale.  Only its roots are certified or shifted
+    // again; the roots at the other scales (the rest of f's roots, far from
+    // c) are left to their own candidates (the caller's), which keeps one
+    // chain of shifts per cluster and each root reported once.
+    std::vector<long> scales = root_scales(G);
+    if (scales.empty()) scales.push_back(balancing_exponent(G));
+    const long smallest = *std::min_element(scales.begin(), scales.end());
+    auto close = [](double u, double t) { return std::abs(u - t) <= 1e-6 * std::max(std::abs(u), std::abs(t)); };
+    std::vector<double> ts = approximate_real_roots(G, smallest);
+    std::sort(ts.begin(), ts.end());
+    // Groups of near-equal approximations: a group of two or more is a
+    // cluster still unresolved at this centre; only the one nearest to the
+    // centre (the cluster being resolved) is shifted to again.  A single
+    // approximation near the centre (|t| <= 2^26 at this scale; farther
+    // ones are f's other roots, left to their own candidates) is bracketed
+    // by certify_bracket or else by the midpoints to its neighbours
+    // (separated roots: a sign change there).
+    double nearest = 0;
+    bool have_group = false;
+    std::vector<std::pair<std::size_t, std::size_t>> groups;
+    for (std::size_t i = 0; i < ts.size();) {
+        std::size_t j = i + 1;
+        while (j < ts.size() && close(ts[j - 1], ts[j])) ++j;
+        groups.emplace_back(i, j);
+        if (j - i >= 2) {
+            const double c = (ts[i] + ts[j - 1]) / 2;
+            if (!have_group || std::abs(c) < std::abs(nearest)) nearest = c;
+            have_group = true;
         }
+        i = j;
     }
+    for (const auto& g : groups) {
+        const std::size_t i = g.first, j = g.second;
+        if (j - i >= 2) continue;
+        const double t = ts[i];
+        if (!(std::abs(t) <= 0x1p26)) continue;
+        RootBracket bs;
+        bool ok = certify_bracket(G, t, smallest, bs);
+        if (!ok && (i > 0 || j < ts.size())) {
+            double lo = i > 0 ? (ts[i - 1] + t) / 2 : t - (ts[j] - t) / 2;
+            double hi = j < ts.size() ? (t + ts[j]) / 2 : t + (t - ts[i - 1]) / 2;
+            ok = sign_change_bracket(G, lo, hi, smallest, bs);
+        }
+        if (ok) to_y(bs);
+    }
+    if (have_group && depth > 0) cluster_rec(G, sub, nearest, smallest, depth - 1, nodes, out);
+}
+
+}  // namespace
+
+// A cluster of roots at relative distance 2^-D needs about D/26 nested
+// shifts (a double root's centre is accurate to about half of double
+// precision in double arithmetic), e.g. S and L orthogonal about the centre
+// and 2^8000 radii away; each shift adds about 26 n bits to G's
+// coefficients.  Nested shifts are bounded by `depth` and by a count of
+// shifts for the whole call (near-equal approximations of one cluster are
+// shifted once), so the work is bounded; the record's budget
+// (resources.hpp) bounds it too.  Brackets are mapped straight to the
+// original y (one frame per level, never copied up the chain).
+std::vector<RootBracket> cluster_brackets(const ZPoly& f, double z, long sigma) {
+    return cluster_brackets(f, z, sigma, 1024);
+}
+
+std::vector<RootBracket> cluster_brackets(const ZPoly& f, double z, long sigma, int depth) {
+    std::vector<RootBracket> out;
+    int nodes = 0;
+    const ShiftFrame top{f, mpq_class(0), 0};
+    cluster_rec(f, top, z, sigma, depth, nodes, out);
     return out;
 }
 

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/exact_number.hpp"
+#include "core/interval.hpp"
 
 namespace alhazen::core {
 
@@ -32,33 +33,27 @@ double mpfr_rn(const mpfr_t x) {
 void boundary(mpfr_t m, double dlo, double dhi) {
     if (std::isinf(dhi)) {  // DBL_MAX | +inf
         mpfr_set_d(m, DBL_MAX, MPFR_RNDN);
-        mpfr_t t;
-        mpfr_init2(t, 64);
+        MpfrVar t(64);
         mpfr_set_ui_2exp(t, 1, 970, MPFR_RNDN);
         mpfr_add(m, m, t, MPFR_RNDN);  // exact at 128 bits
-        mpfr_clear(t);
         return;
     }
     if (std::isinf(dlo)) {  // -inf | -DBL_MAX
         mpfr_set_d(m, -DBL_MAX, MPFR_RNDN);
-        mpfr_t t;
-        mpfr_init2(t, 64);
+        MpfrVar t(64);
         mpfr_set_ui_2exp(t, 1, 970, MPFR_RNDN);
         mpfr_sub(m, m, t, MPFR_RNDN);
-        mpfr_clear(t);
         return;
     }
     if (dlo == 0.0 && dhi == 0.0) {  // -0 | +0
         mpfr_set_zero(m, 1);
         return;
     }
-    mpfr_t t;
-    mpfr_init2(t, 128);
+    MpfrVar t(128);
     mpfr_set_d(m, dlo, MPFR_RNDN);
     mpfr_set_d(t, dhi, MPFR_RNDN);
     mpfr_add(m, m, t, MPFR_RNDN);  // exact: two adjacent doubles, 128 bits
     mpfr_div_2ui(m, m, 1, MPFR_RNDN);
-    mpfr_clear(t);
 }
 
 mpq_class mpfr_to_q(const mpfr_t x) {
@@ -108,10 +103,7 @@ void trim_enclosure(mpfr_t lo, mpfr_t hi, int bits) {
     // coordinates keep a relative accuracy far below one ulp of a double.
     const long p = std::max(static_cast<long>(bits) + 64, e + static_cast<long>(bits) + 2);
     if (p >= static_cast<long>(mpfr_get_prec(lo)) && p >= static_cast<long>(mpfr_get_prec(hi))) return;
-    mpfr_t tlo, thi, w;
-    mpfr_init2(tlo, static_cast<mpfr_prec_t>(p));
-    mpfr_init2(thi, static_cast<mpfr_prec_t>(p));
-    mpfr_init2(w, 64);
+    MpfrVar tlo(static_cast<mpfr_prec_t>(p)), thi(static_cast<mpfr_prec_t>(p)), w(64);
     mpfr_set(tlo, lo, MPFR_RNDD);
     mpfr_set(thi, hi, MPFR_RNDU);
     mpfr_sub(w, thi, tlo, MPFR_RNDU);
@@ -121,7 +113,6 @@ void trim_enclosure(mpfr_t lo, mpfr_t hi, int bits) {
         mpfr_set(lo, tlo, MPFR_RNDD);  // exact: same precision
         mpfr_set(hi, thi, MPFR_RNDU);
     }
-    mpfr_clears(tlo, thi, w, static_cast<mpfr_ptr>(nullptr));
 }
 
 }  // namespace
@@ -137,9 +128,10 @@ RoundedCoordinate round_coordinate(CoordinateOracle& c, int bits, bool want_encl
     }
     bool need_width = want_enclosure && !is_exact;
     long prec = std::max(64L, static_cast<long>(bits) + 16);
-    mpfr_t lo, hi, w, m;
-    mpfr_inits2(64, lo, hi, w, static_cast<mpfr_ptr>(nullptr));
-    mpfr_init2(m, 128);
+    // RAII: cleared on every exit, including an exception from the oracle
+    // (a resource limit, std::bad_alloc) or the logic_error below.
+    MpfrVar lo_v(64), hi_v(64), w_v(64), m_v(128);
+    const mpfr_ptr lo = lo_v, hi = hi_v, w = w_v, m = m_v;
     bool rounded = false, width_ok = !need_width;
     bool magnitude_known = false, zero_tested = false, exact_point = false;
     for (int round = 0; round < 64; ++round) {
@@ -214,7 +206,6 @@ RoundedCoordinate round_coordinate(CoordinateOracle& c, int bits, bool want_encl
         out.enclosure.lo = hex_text(lo);
         out.enclosure.hi = hex_text(hi);
     }
-    mpfr_clears(lo, hi, w, m, static_cast<mpfr_ptr>(nullptr));
     if (!ok) throw std::logic_error("rounding did not converge");
     return out;
 }

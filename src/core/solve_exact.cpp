@@ -38,6 +38,7 @@
 #include "core/exact_solver.hpp"
 #include "core/interval.hpp"
 #include "core/isolation.hpp"
+#include "core/resources.hpp"
 #include "core/rounding.hpp"
 
 namespace alhazen::core {
@@ -134,7 +135,11 @@ bool selection_holds_on(RootBracket& b, const SelectionPolys& sp) {
         }
         if (sgn(b.lo) <= 0 && sgn(b.hi) <= 0) return false;
         if (sgn(b.lo) <= 0) continue;
-        const mpfr_prec_t prec = static_cast<mpfr_prec_t>(64 << attempt);
+        // Relative width of the bracket in bits (a cluster's roots differ in
+        // their selection signs only at that scale), at least 64 << attempt.
+        const long rel = width_log2(b) + static_cast<long>(mpz_sizeinbase(b.hi.get_num_mpz_t(), 2)) -
+                         static_cast<long>(mpz_sizeinbase(b.hi.get_den_mpz_t(), 2));
+        const mpfr_prec_t prec = static_cast<mpfr_prec_t>(std::max(64L << attempt, std::min(rel + 64, 1L << 24)));
         Ival y(prec), t(prec);
         iv_set(y, b.lo, b.hi);
         iv_eval(t, sp.den, y);
@@ -334,6 +339,7 @@ void fill_algebraic(ExactSolution& sol, AlgebraicDescription& ad) {
 }  // namespace
 
 ExactSolution exact_solution(const Query& q, bool fast_isolation) {
+    RecordBudget budget;  // resource limits of one record (resources.hpp)
     ExactSolution sol;
     sol.ec = classify_detail(q);
     if (sol.ec.cls.status == Status::reflects && sol.ec.kind == SolutionKind::simple) select_simple_root(sol, fast_isolation);
@@ -374,12 +380,10 @@ void enclose_xy(ExactSolution& sol, long prec) {
         iv_eval(de, sol.den, *y);
         if (iv_div(x1, xn, de)) iv_intersect(*x, *x, x1);
         // Accept when x's enclosure is about as tight as y's.
-        mpfr_t w;
-        mpfr_init2(w, 64);
+        MpfrVar w(64);
         mpfr_sub(w, x->hi, x->lo, MPFR_RNDU);
         const bool tight = mpfr_zero_p(w) || mpfr_get_exp(w) <= -static_cast<long>(prec) + 8 ||
                            mpfr_get_exp(w) <= mpfr_get_exp(x->hi) - static_cast<long>(prec) + 8;
-        mpfr_clear(w);
         if (!tight && k < 8 * prec + 256) continue;
         sol.x_enc = std::move(x);
         sol.y_enc = std::move(y);
@@ -404,6 +408,7 @@ int coordinate_sign(ExactSolution& sol, int i, const mpq_class& t) {
 }
 
 int exact_coordinate_sign(const Query& q, int i, const mpq_class& t) {
+    RecordBudget budget;
     ExactSolution sol = exact_solution(q);
     return coordinate_sign(sol, i, t);
 }
@@ -422,6 +427,7 @@ Result solve_exact_with(const Query& q, const SolveOptions& opt, bool fast_isola
     if (opt.bits < 1 || opt.bits > max_bits)
         throw std::invalid_argument("bits must be between 1 and " + std::to_string(max_bits) + ", got " +
                                     std::to_string(opt.bits));
+    RecordBudget budget;  // one budget for the whole record, rounding included
     ExactSolution sol = exact_solution(q, fast_isolation);
     Result res;
     res.classification = sol.ec.cls;

@@ -28,4 +28,9 @@ foreach(src IN LISTS ALHAZEN_FUZZ_SOURCES)
     Threads::Threads)
   list(APPEND ALHAZEN_FUZZ_TARGETS ${name})
 endforeach()
+# The option parser lives in the CLI (src/cli/app.cpp, CLI11 header-only):
+# compiled into its fuzz target directly.
+if(TARGET fuzz_options)
+  target_sources(fuzz_options PRIVATE ${PROJECT_SOURCE_DIR}/src/cli/app.cpp)
+endif()
 add_custom_target(alhazen_fuzzers DEPENDS ${ALHAZEN_FUZZ_TARGETS})

@@ -16,6 +16,12 @@
 //     statuses, flags and error messages), --format csv, --path exact
 //     (same answers), --path fast (same classification, or the documented
 //     "binary64 inputs only" error).
+// The command corpus (tests/corpus/bad_inputs/COMMANDS, syntax in its
+// header): bad option values and NaN-producing coordinates for generate,
+// plot and bench, each run in a fresh temporary directory: the exit code
+// expected by hand, the option name (or path) in the message, one line on
+// stderr for a usage error, a clean SVG (no nan/inf) for a drawable query,
+// no signal, no temporary left behind.
 // A case marked known_bug reports its failures as warnings (the bug is in
 // another component and recorded in /work/notes/bugs-h6.md).
 #define BOOST_TEST_MODULE hardening_bad_inputs
@@ -350,7 +356,7 @@ BOOST_AUTO_TEST_CASE(manifest_covers_every_corpus_file) {
         listing = read_text_file(d.file("ls"));
     }
     for (const std::string& f : split(listing, '\n')) {
-        if (f.empty() || f == "MANIFEST") continue;
+        if (f.empty() || f == "MANIFEST" || f == "COMMANDS") continue;
         bool used = false;
         for (const auto& c : cases) used = used || c.input == f;
         BOOST_TEST(used, "corpus file " << f << " is not used by any case");
@@ -388,4 +394,80 @@ BOOST_AUTO_TEST_CASE(every_corpus_case) {
     std::printf("bad-input corpus: %zu cases, %zu input records, %zu CLI runs, %zu known-bug cases still failing\n",
                 totals.cases, totals.records, totals.runs, totals.known_bug_failures);
     BOOST_TEST(totals.cases == cases.size());
+}
+
+namespace {
+
+struct CommandCase {
+    int line = 0, exit = 0;
+    std::string expect, setup, args;
+};
+
+std::vector<CommandCase> parse_commands(const std::string& text) {
+    std::vector<CommandCase> cases;
+    int no = 0;
+    for (const std::string& l : split(text, '\n')) {
+        ++no;
+        if (l.empty() || l[0] == '#') continue;
+        std::vector<std::string> cols = split(l, '\t');
+        BOOST_TEST_REQUIRE(cols.size() == 4u, "COMMANDS line " << no << ": expected 4 TAB-separated columns");
+        CommandCase c;
+        c.line = no;
+        c.exit = std::stoi(cols[0]);
+        c.expect = cols[1], c.setup = cols[2], c.args = cols[3];
+        cases.push_back(c);
+    }
+    return cases;
+}
+
+std::string substitute(std::string s, const std::string& dir) {
+    for (std::size_t p; (p = s.find("{dir}")) != std::string::npos;) s.replace(p, 5, dir);
+    return s;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(commands_corpus) {
+    const std::vector<CommandCase> cases = parse_commands(read_text_file(corpus_dir + "/COMMANDS"));
+    BOOST_TEST(cases.size() >= 60u);
+    std::size_t by_command[3] = {0, 0, 0};
+    for (const CommandCase& c : cases) {
+        BOOST_TEST_CONTEXT("COMMANDS line " << c.line << ": alhazen " << c.args) {
+            TempDir dir("commands");
+            TempDir io("commands_io");  // the child's stdout/stderr files live outside {dir}
+            if (c.setup.rfind("mkdir:", 0) == 0) ::mkdir(dir.file(c.setup.substr(6)).c_str(), 0755);
+            std::vector<std::string> argv = {ALHAZEN_CLI_PATH};
+            for (const std::string& a : split(substitute(c.args, dir.path), ' ')) argv.push_back(a);
+            if (argv.size() > 1) by_command[argv[1] == "generate" ? 0 : argv[1] == "plot" ? 1 : 2]++;
+            ProcessResult r = run_process(argv, "", io, 120);
+            BOOST_TEST(!r.timed_out);
+            BOOST_TEST(r.exited, describe(r));
+            BOOST_TEST(r.code == c.exit, describe(r) << "; stderr: " << r.err);
+            const std::string expect = substitute(c.expect, dir.path);
+            if (c.exit == 0 && expect == "svg") {
+                BOOST_TEST(r.out.rfind("<?xml", 0) == 0, "stdout is not an SVG document");
+                BOOST_TEST((r.out.size() > 7 && r.out.compare(r.out.size() - 7, 7, "</svg>\n") == 0));
+                std::string lower = r.out;
+                for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+                BOOST_TEST(lower.find("nan") == std::string::npos, "the SVG contains nan");
+                BOOST_TEST(lower.find("inf") == std::string::npos, "the SVG contains inf");
+            } else {
+                BOOST_TEST(r.err.find(expect) != std::string::npos, "stderr does not name '" << expect << "': " << r.err);
+            }
+            if (c.exit == 2) {
+                BOOST_TEST(r.out.empty(), "a usage error wrote on stdout");
+                BOOST_TEST((!r.err.empty() && r.err.find('\n') == r.err.size() - 1), "not one line: " << r.err);
+            }
+            std::string listing;
+            {
+                std::system(("ls -1A '" + dir.path + "' > '" + io.file("ls") + "'").c_str());
+                listing = read_text_file(io.file("ls"));
+            }
+            for (const std::string& f : split(listing, '\n'))
+                BOOST_TEST((f.empty() || f[0] != '.'), "temporary left behind: " << f);
+        }
+    }
+    BOOST_TEST(by_command[0] >= 20u);
+    BOOST_TEST(by_command[1] >= 20u);
+    BOOST_TEST(by_command[2] >= 8u);
 }

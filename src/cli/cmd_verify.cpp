@@ -180,7 +180,7 @@ int run_verify(int argc, char** argv) {
     NumberMode numbers = NumberMode::exact;
     datasets::VerifyOptions vopt;
     app.positional("DATASET", dataset, "the certified dataset (with --check-manifest: DATA)");
-    app.text("--results", "FILE", results, "the answers, one line per record (a file or FIFO)");
+    app.text("--results", "FILE", results, "the answers, one line per record (a file, a FIFO or '-')");
     app.text("--run", "CMD", run_cmd, "run CMD with /bin/sh; its stdout gives the answers");
     app.choice("--run-input", "F", run_hex, {{"decimal", false}, {"hex", true}},
                "the numbers --run's program reads: decimal (default: shortest round-trip\n"
@@ -218,6 +218,7 @@ int run_verify(int argc, char** argv) {
         if (dataset.empty()) return std::string("no dataset given");
         if (sources != 1) return std::string("give exactly one of --results, --run, --implementation");
         if (!run_cmd.empty() && dataset == "-") return std::string("--run needs the dataset in a file (it is read twice)");
+        if (dataset == "-" && results == "-") return std::string("the dataset and --results cannot both be standard input");
         if (app.given("--run-input") && run_cmd.empty()) return std::string("--run-input needs --run");
         if (app.given("--timeout") && run_cmd.empty()) return std::string("--timeout needs --run");
         return std::string();
@@ -275,6 +276,8 @@ int run_verify(int argc, char** argv) {
         g_pgid = run->group();
         datasets::ProgramRun* r = run.get();
         answers_in = std::make_unique<datasets::ResultsReader>([r](char* b, std::size_t n) { return r->read(b, n); });
+    } else if (results == "-") {
+        answers_in = std::make_unique<datasets::ResultsReader>(std::cin);
     } else if (!results.empty()) {
         rf.open(results, std::ios::binary);
         if (!rf) return input_error("cannot open results '" + results + "'");

@@ -235,7 +235,15 @@ bool parse_answer_line(const std::string& raw, Answer& out, bool& has_index, std
             out.n[i] = v;  // NaN and infinities are kept: they count as infinite errors
         }
     } else if (tok.size() != p + 1) {
-        return true;  // a status without N takes no numbers
+        // A status without N: nothing more, or three numbers (ignored, as a
+        // program printing "%s %g %g %g" for every status writes them).
+        if (tok.size() != p + 4) return true;
+        for (std::size_t i = p + 1; i < tok.size(); ++i) {
+            char* end = nullptr;
+            if (tok[i].size() > 1000) return true;
+            std::strtod(tok[i].c_str(), &end);
+            if (end != tok[i].c_str() + tok[i].size()) return true;
+        }
     }
     out.kind = k;
     return true;

@@ -184,6 +184,16 @@ BOOST_AUTO_TEST_CASE(answer_lines) {
     BOOST_TEST(std::isnan(a.n[2]));
     BOOST_TEST(parse_answer_line("reflects 1 2", a, has_index, ix));  // two coordinates only
     BOOST_TEST((a.kind == Answer::Kind::unparsable));
+    BOOST_TEST(parse_answer_line("shadowed 0 0 0", a, has_index, ix));  // three numbers after a status without N: ignored
+    BOOST_TEST((a.kind == Answer::Kind::shadowed));
+    BOOST_TEST(parse_answer_line("shadowed 0 0", a, has_index, ix));
+    BOOST_TEST((a.kind == Answer::Kind::unparsable));
+    BOOST_TEST(parse_answer_line("3 invalid x y z", a, has_index, ix));
+    BOOST_TEST((a.kind == Answer::Kind::unparsable));
+    BOOST_TEST(parse_answer_line("{\"line\":4,\"status\":\"error\",\"message\":\"m\"}", a, has_index, ix));
+    BOOST_TEST((a.kind == Answer::Kind::unparsable));  // an error answer is no answer
+    BOOST_TEST(a.has_seq);
+    BOOST_TEST(a.seq == 4u);
     BOOST_TEST(parse_answer_line("7 sideways", a, has_index, ix));
     BOOST_TEST((a.kind == Answer::Kind::unparsable));
     BOOST_TEST(!parse_answer_line("  # comment", a, has_index, ix));
@@ -468,6 +478,12 @@ BOOST_AUTO_TEST_CASE(results_files_contradicting_out_of_order_unmatched) {
     BOOST_TEST(r.code == 1);
     BOOST_TEST(!has(r.out, "no answer"), r.out);
     BOOST_TEST(has(r.out, "reason: 1 answer is out of order"), r.out);
+    // The answers on standard input.
+    spit(res, results());
+    alhazen_test::ProcessResult in = alhazen_test::run_process({ALHAZEN_CLI_PATH, "verify", dataset, "--results", "-", "--quiet"},
+                                                               res, test_dir(), 120);
+    BOOST_TEST(in.code == 0, in.out << in.err);
+    BOOST_TEST(has(in.out, "result: PASS\n"));
     // Unmatched: an index no record has (the dataset has 0..74).
     spit(res, results() + "1000000 shadowed\n");
     r = run_cli({"verify", dataset, "--results", res, "--quiet"});

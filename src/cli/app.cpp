@@ -176,7 +176,7 @@ void App::add_threads(unsigned& target) {
 }
 
 void App::add_output(std::string& target, const std::string& what) {
-    text("--output", "FILE", target,
+    text("-o,--output", "FILE", target,
          "write " + what + " to FILE ('-' = standard output, the default);\n"
          "a regular file is replaced atomically (temporary, then rename),\n"
          "a device or FIFO is written through");

@@ -148,7 +148,7 @@ public:
     /// the amount of work).  The default is the target's value (0 everywhere).
     void add_threads(unsigned& target);
 
-    /// --output FILE: where the command writes ("-" = standard output, the
+    /// -o/--output FILE: where the command writes ("-" = standard output, the
     /// default unless the target says otherwise); written through
     /// formats::OutputFile (open_output/finish_output below).
     void add_output(std::string& target, const std::string& what = "the output");

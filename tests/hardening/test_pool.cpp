@@ -408,10 +408,52 @@ int probe_thread_starts(long mib) {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+const long limit_mib = 1024;
+
+// Runs the CLI with `args`, stdin from `in_path` ("" = /dev/null), stdout to
+// dir/out and stderr to dir/err; when `limited`, under RLIMIT_AS = limit_mib
+// MiB with RLIMIT_STACK = 8 MiB (so every thread stack is 8 MiB).
+alhazen_test::ProcessResult run_cli(const alhazen_test::TempDir& dir, const std::vector<std::string>& args,
+                                    const std::string& in_path, bool limited) {
+    alhazen_test::ProcessResult r;
+    std::vector<std::string> argv{ALHAZEN_CLI_PATH};
+    argv.insert(argv.end(), args.begin(), args.end());
+    std::vector<char*> cargv;
+    for (auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
+    cargv.push_back(nullptr);
+    const std::string in = in_path.empty() ? "/dev/null" : in_path, out = dir.file("out"), err = dir.file("err");
+    pid_t pid = ::fork();
+    if (pid == 0) {
+        // Child: only async-signal-safe calls until execv.
+        int fi = ::open(in.c_str(), O_RDONLY);
+        int fo = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        int fe = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fi < 0 || fo < 0 || fe < 0) ::_exit(127);
+        ::dup2(fi, 0);
+        ::dup2(fo, 1);
+        ::dup2(fe, 2);
+        if (limited) {
+            struct rlimit st;
+            ::getrlimit(RLIMIT_STACK, &st);
+            st.rlim_cur = st.rlim_max < (rlim_t(8) << 20) ? st.rlim_max : (rlim_t(8) << 20);
+            ::setrlimit(RLIMIT_STACK, &st);
+            struct rlimit as;
+            as.rlim_cur = as.rlim_max = static_cast<rlim_t>(limit_mib) << 20;
+            ::setrlimit(RLIMIT_AS, &as);
+        }
+        ::execv(cargv[0], cargv.data());
+        ::_exit(127);
+    }
+    if (pid < 0) return r;
+    alhazen_test::wait_with_deadline(pid, 300, r);
+    r.out = alhazen_test::slurp_file(out);
+    r.err = alhazen_test::slurp_file(err);
+    return r;
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(cli_solve_200_threads_under_an_address_space_limit) {
-    const long limit_mib = 1024;
     // 200 stacks of 8 MiB need 1600 MiB > 1024 MiB: thread creation must fail here.
     const int startable = probe_thread_starts(limit_mib);
     BOOST_TEST_MESSAGE("under RLIMIT_AS " << limit_mib << " MiB, " << startable << " of 200 threads started");
@@ -432,33 +474,7 @@ BOOST_AUTO_TEST_CASE(cli_solve_200_threads_under_an_address_space_limit) {
     alhazen_test::write_file(dir.file("in.txt"), input);
 
     auto run = [&](const char* threads, bool limited) {
-        alhazen_test::ProcessResult r;
-        pid_t pid = ::fork();
-        if (pid == 0) {
-            int in = ::open(dir.file("in.txt").c_str(), O_RDONLY);
-            int out = ::open(dir.file("out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-            int err = ::open(dir.file("err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-            if (in < 0 || out < 0 || err < 0) ::_exit(127);
-            ::dup2(in, 0);
-            ::dup2(out, 1);
-            ::dup2(err, 2);
-            if (limited) {
-                struct rlimit st;
-                ::getrlimit(RLIMIT_STACK, &st);
-                st.rlim_cur = std::min<rlim_t>(st.rlim_max, rlim_t(8) << 20);  // 8 MiB thread stacks
-                ::setrlimit(RLIMIT_STACK, &st);
-                struct rlimit as;
-                as.rlim_cur = as.rlim_max = static_cast<rlim_t>(limit_mib) << 20;
-                ::setrlimit(RLIMIT_AS, &as);
-            }
-            ::execl(ALHAZEN_CLI_PATH, ALHAZEN_CLI_PATH, "solve", "--threads", threads, static_cast<char*>(nullptr));
-            ::_exit(127);
-        }
-        BOOST_REQUIRE(pid > 0);
-        alhazen_test::wait_with_deadline(pid, 300, r);
-        r.out = alhazen_test::slurp_file(dir.file("out"));
-        r.err = alhazen_test::slurp_file(dir.file("err"));
-        return r;
+        return run_cli(dir, {"solve", "--threads", threads}, dir.file("in.txt"), limited);
     };
     const alhazen_test::ProcessResult ref = run("1", false);
     BOOST_REQUIRE(ref.exited);
@@ -482,4 +498,64 @@ BOOST_AUTO_TEST_CASE(cli_solve_200_threads_under_an_address_space_limit) {
     }
     BOOST_TEST(bad == 0u);
     BOOST_TEST((r.out == ref.out));
+}
+
+BOOST_AUTO_TEST_CASE(every_command_with_200_threads_under_an_address_space_limit) {
+    // Issue 14 item 4: generate, verify, plot, bench and classify ended in
+    // std::terminate when a thread could not start.  Under the same limit as
+    // above each must end normally with the output of an unlimited
+    // single-threaded run (bench: its timings differ, so only its ending and
+    // its table's rows are compared).
+    BOOST_REQUIRE_MESSAGE(probe_thread_starts(limit_mib) < 200, "the limit does not make thread creation fail");
+    alhazen_test::TempDir dir("pool_cmds");
+    BOOST_REQUIRE(!dir.path.empty());
+    const std::string data = dir.file("data.jsonl");
+    {
+        alhazen_test::ProcessResult g = run_cli(dir, {"generate", "--count", "20", "--threads", "1"}, "", false);
+        BOOST_REQUIRE(g.exited && g.code == 0);
+        alhazen_test::write_file(data, g.out);
+    }
+    std::string records;
+    for (int i = 0; i < 300; ++i)
+        records += std::to_string(2 + i % 7) + " " + std::to_string(i % 5 - 2) + " 0.5 -1 " + std::to_string(3 + i % 3) + " 1\n";
+    alhazen_test::write_file(dir.file("in.txt"), records);
+    struct Case {
+        std::vector<std::string> args;
+        std::string in;
+        bool compare_output;
+    };
+    const std::vector<Case> cases = {
+        {{"generate", "--count", "20"}, "", true},
+        {{"classify"}, dir.file("in.txt"), true},
+        {{"verify", data, "--implementation", "fast"}, "", false},
+        {{"verify", data, "--implementation", "certified"}, "", false},
+        {{"plot", "map", "--L", "3,0,0", "--grid", "40x30"}, "", true},
+        {{"bench", "--count", "40", "--exact-count", "4", "--reps", "1", "--families", "generic"}, "", false},
+    };
+    for (const Case& c : cases) {
+        std::vector<std::string> one = c.args, many = c.args;
+        one.insert(one.end(), {"--threads", "1"});
+        many.insert(many.end(), {"--threads", "200"});
+        const alhazen_test::ProcessResult ref = run_cli(dir, one, c.in, false);
+        const alhazen_test::ProcessResult r = run_cli(dir, many, c.in, true);
+        const std::string name = c.args[0] + (c.args.size() > 1 ? " " + c.args[1] : std::string());
+        BOOST_TEST(ref.exited, name << ": reference run did not exit; stderr: " << ref.err);
+        BOOST_TEST(!r.signaled, name << ": killed by signal " << r.signal << "; stderr: " << r.err);
+        BOOST_TEST(!r.timed_out, name);
+        BOOST_TEST(r.exited, name);
+        BOOST_TEST(r.code == ref.code, name << ": exit " << r.code << " vs " << ref.code << "; stderr: " << r.err);
+        if (c.compare_output) {
+            BOOST_TEST(!r.out.empty(), name);
+            BOOST_TEST((r.out == ref.out), name << ": output differs");
+        } else {
+            // Reports with timings: the same number of lines, the same verdict line.
+            BOOST_TEST(std::count(r.out.begin(), r.out.end(), '\n') == std::count(ref.out.begin(), ref.out.end(), '\n'),
+                       name);
+            auto verdict = [](const std::string& t) {
+                std::size_t p = t.find("result:");
+                return p == std::string::npos ? std::string() : t.substr(p, t.find('\n', p) - p);
+            };
+            BOOST_TEST(verdict(r.out) == verdict(ref.out), name);
+        }
+    }
 }

@@ -5,6 +5,8 @@
 # Prints, per target, the executions per second and the total executions; exits non-zero when a
 # target finds a crash, a leak, a timeout (> FUZZ_UNIT_TIMEOUT s, default 60) or an oracle failure
 # (the reproducer is written to build/fuzz/artifacts/).
+# A target may cap its own time: tests/fuzz/<target>.max_seconds holds the most seconds it runs
+# (min with FUZZ_SECONDS), so CI time stays bounded as targets are added.
 # Fresh Debian machine: scripts/install-deps.sh --fuzz   (clang, libclang-rt-14-dev)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,9 +23,14 @@ for src in tests/fuzz/fuzz_*.cpp; do
   work="build/fuzz/work/$t"
   mkdir -p "$work"
   log="build/fuzz/$t.log"
-  echo "== $t: ${secs} s"
+  t_secs="$secs"
+  if [[ -f "tests/fuzz/$t.max_seconds" ]]; then
+    cap=$(tr -dc 0-9 < "tests/fuzz/$t.max_seconds")
+    if [[ -n "$cap" ]] && ((cap < t_secs)); then t_secs="$cap"; fi
+  fi
+  echo "== $t: ${t_secs} s"
   set +e
-  "$bin" -max_total_time="$secs" -timeout="$unit_timeout" -rss_limit_mb=4096 -print_final_stats=1 \
+  "$bin" -max_total_time="$t_secs" -timeout="$unit_timeout" -rss_limit_mb=4096 -print_final_stats=1 \
     -artifact_prefix="build/fuzz/artifacts/$t-" "$work" "tests/fuzz/corpus/$t" >"$log" 2>&1
   rc=$?
   set -e

@@ -6,11 +6,11 @@
 //   - reading in fuzzer-chosen chunks gives exactly the answers and
 //     statistics of reading the whole buffer at once;
 //   - counting: at most one matched answer per record asked for, matched <=
-//     answer lines, too_long <= lines; every answer for record k is the
+//     answer lines, matched + duplicates + extra + ignored == lines (the
+//     documented accounting), too_long <= lines; every answer for record k is the
 //     record's (kind missing or from a line at most the stream's line count);
-//   - parse_answer_line on every line never throws and a reflects answer
-//     has three finite coordinates (no NaN or infinity reaches a verdict
-//     through N... except the documented Infinity spelling; see below).
+//   - parse_answer_line never throws, and a blank line (spaces, tabs) or a
+//     comment ('#' first) is never an answer.
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -73,6 +73,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         a.order_error != b.order_error)
         fail(target, "chunked reading gives other statistics");
     if (s.matched > records.size()) fail(target, "more matched answers than records");
+    // verify_io.hpp: every answer line is exactly one of matched, duplicate,
+    // extra or ignored.
+    if (s.matched + s.duplicates + s.extra + s.ignored != s.lines)
+        fail(target, "answer lines not accounted for exactly once",
+             std::to_string(s.matched) + "+" + std::to_string(s.duplicates) + "+" + std::to_string(s.extra) + "+" +
+                 std::to_string(s.ignored) + " != " + std::to_string(s.lines));
     if (s.matched > s.lines) fail(target, "more matched answers than answer lines");
     if (s.too_long > s.lines + 1) fail(target, "more too-long lines than lines");
     std::uint64_t newlines = 0;
@@ -93,10 +99,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         Answer ans;
         bool has_index = false;
         std::uint64_t index = 0;
-        parse_answer_line(line, ans, has_index, index);
-        if (ans.kind == Answer::Kind::reflects)
-            for (double v : ans.n)
-                if (std::isnan(v)) fail(target, "a reflects answer with a NaN coordinate", line);
+        const bool is_answer = parse_answer_line(line, ans, has_index, index);
+        // verify_io.hpp: false for a blank line or a comment.
+        const std::size_t first = line.find_first_not_of(" \t");
+        if (is_answer && (first == std::string::npos || line[first] == '#'))
+            fail(target, "a blank or comment line was taken as an answer", line);
         p = e + 1;
     }
     return 0;

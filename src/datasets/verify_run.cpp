@@ -30,6 +30,16 @@ namespace {
 
 constexpr int slice_ms = 100;  // the longest wait without looking at the deadline and the flag
 
+// Moves a pipe end off the standard descriptors 0..2 (when verify itself
+// started with one of them closed), keeping O_CLOEXEC.
+bool lift(int& fd) {
+    if (fd > 2) return true;
+    int moved = ::fcntl(fd, F_DUPFD_CLOEXEC, 3);
+    ::close(fd);
+    fd = moved;
+    return fd >= 0;
+}
+
 bool set_nonblocking(int fd) {
     int fl = ::fcntl(fd, F_GETFL);
     return fl >= 0 && ::fcntl(fd, F_SETFL, fl | O_NONBLOCK) == 0;
@@ -79,6 +89,12 @@ bool ProgramRun::start(const std::string& command, Input input, double timeout_s
         error = std::string("cannot create a pipe: ") + std::strerror(errno);
         ::close(in_pipe[0]);
         ::close(in_pipe[1]);
+        return false;
+    }
+    if (!lift(in_pipe[0]) || !lift(in_pipe[1]) || !lift(out_pipe[0]) || !lift(out_pipe[1])) {
+        error = std::string("cannot place the pipes: ") + std::strerror(errno);
+        for (int fd : {in_pipe[0], in_pipe[1], out_pipe[0], out_pipe[1]})
+            if (fd >= 0) ::close(fd);
         return false;
     }
     posix_spawn_file_actions_t fa;
@@ -186,7 +202,17 @@ long ProgramRun::read(char* buf, std::size_t n) {
             double left = timeout_ - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
             wait = std::max(0, std::min(wait, static_cast<int>(left * 1000) + 1));
         }
-        ::poll(p, np, wait);  // EINTR: loop (the flag is looked at first)
+        const int events = ::poll(p, np, wait);  // EINTR: loop (the flag is looked at first)
+        if (events == 0 && !leader_done_) {
+            // The shell has exited but something it left in its group keeps
+            // stdout open: the program is over; end the leftovers.
+            int status = 0;
+            if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+                leader_done_ = true;
+                leader_status_ = status;
+                kill_group();
+            }
+        }
     }
     return 0;
 }
@@ -195,8 +221,8 @@ ProgramRun::Outcome ProgramRun::finish() {
     if (pid_ <= 0 || reaped_) return outcome_;
     close_fd(in_fd_);
     close_fd(out_fd_);
-    int status = 0;
-    for (;;) {
+    int status = leader_status_;
+    for (; !leader_done_;) {
         pid_t w = ::waitpid(pid_, &status, WNOHANG);
         if (w == pid_) break;
         if (w < 0 && errno != EINTR) break;

@@ -17,13 +17,17 @@
 //   - an interrupt flag (set by the caller's SIGINT/SIGTERM handler) stops
 //     every wait within 100 ms; kill_group_async_safe() may be called from
 //     that handler;
-//   - when the program has ended, whatever it left in its process group is
-//     killed (SIGKILL); the destructor kills and reaps a program still running.
+//   - when the program (the shell) has ended, whatever it left in its
+//     process group is killed (SIGKILL), also while verify still reads its
+//     output (a background child holding stdout open does not make verify
+//     wait for the deadline); the destructor kills and reaps a program still
+//     running;
+//   - the pipes never land on descriptors 0..2, even when verify started
+//     with one of them closed.
 // Degenerate cases: a command that cannot be started (posix_spawn fails:
 // start() returns false), a command not found (the shell exits 127), output
 // without a final newline, a program that keeps its stdout open after
-// exiting through a background child (bounded by the deadline: the group is
-// killed when the deadline passes).
+// exiting through a background child (killed once the shell has exited).
 #pragma once
 
 #include <sys/types.h>
@@ -101,6 +105,8 @@ private:
     std::string pending_;
     std::size_t pending_pos_ = 0;
     bool input_done_ = false, stdin_closed_early_ = false, timed_out_ = false, interrupted_ = false, reaped_ = false;
+    bool leader_done_ = false;   // the shell was reaped in read()
+    int leader_status_ = 0;
     std::uint64_t lines_written_ = 0;
     double timeout_ = 0;
     std::chrono::steady_clock::time_point t0_;

@@ -10,7 +10,8 @@
 //   non-existent program, `false`: FAIL/1 with the named reason; a 64 MiB
 //   answer line is one unparsable answer and leaves no temporary file;
 //   SIGTERM and SIGINT to verify kill the program's process group and give
-//   128+signal.
+//   128+signal; a background child left holding stdout is killed when the
+//   shell exits (no wait for the timeout).
 // Every file (scripts, dataset, answers, reports) lives in the test's
 // temporary directory; TMPDIR points into it too, so "no temporary file
 // left" is checked there.
@@ -216,6 +217,23 @@ BOOST_AUTO_TEST_CASE(hang_is_killed_at_the_timeout) {
     const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
     for (int i = 0; i < 100 && !process_gone(pid); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     BOOST_TEST(process_gone(pid), "the program's background child " << pid << " still runs");
+}
+
+BOOST_AUTO_TEST_CASE(background_child_holding_stdout_is_killed_when_the_shell_exits) {
+    // The shell exits at once; its background sleep keeps stdout open. verify
+    // must not wait for the 600 s default timeout: it kills the leftover.
+    const std::string pidfile = dir.file("left.pid");
+    const auto t0 = std::chrono::steady_clock::now();
+    ProcessResult r = verify({"--run", "sleep 1000 & echo $! > '" + pidfile + "'; exit 0", "--quiet"}, 60);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    expect_fail(r, std::to_string(total) + " records have no answer (missing");
+    BOOST_TEST(contains(r.out, "program: exited with status 0"), r.out);
+    BOOST_TEST(s < 10.0 * timeout_scale());
+    const std::string pid_text = slurp_file(pidfile);
+    BOOST_TEST_REQUIRE(!pid_text.empty());
+    const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
+    for (int i = 0; i < 100 && !process_gone(pid); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    BOOST_TEST(process_gone(pid), "the leftover background child " << pid << " still runs");
 }
 
 BOOST_AUTO_TEST_CASE(garbage_is_unparsable) {

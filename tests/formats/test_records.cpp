@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "alhazen/alhazen.hpp"
+#include "datasets/fast_format.hpp"
 #include "formats/records.hpp"
 
 using namespace alhazen;
@@ -382,6 +383,16 @@ BOOST_AUTO_TEST_CASE(infinity_text) {
     CsvRow row;
     append_result_cells(row, r, false);
     BOOST_TEST(row.str().find("reflects,,Infinity,-Infinity,0x1.8p+0,Infinity,-Infinity,1.5,") == 0u);
+    // The allocation-free dataset writer writes the same texts (it wrote +inf as "0x1p+1024").
+    for (double v : {HUGE_VAL, -HUGE_VAL, static_cast<double>(NAN), DBL_MAX, -0x1p-1074}) {
+        char buf[40];
+        const std::string h(buf, datasets::write_hex_double(buf, v));
+        const std::string d(buf, datasets::write_shortest_decimal(buf, v));
+        BOOST_TEST_INFO("value " << v);
+        BOOST_TEST(h == hex_double(v));
+        BOOST_TEST(d == shortest_decimal(v));
+    }
+    BOOST_TEST(hex_double(NAN) == "NaN");
 }
 
 namespace {

@@ -85,7 +85,7 @@ bool newton_refine(RootBracket& b, long k) {
     mpq_class mid = (b.lo + b.hi) / 2;
     mpfr_set_q(z, mid.get_mpq_t(), MPFR_RNDN);
     bool converged = false;
-    long prev = LONG_MIN / 4;
+    long prev = LONG_MIN / 4, acc16 = 0;
     for (int iter = 0; iter < 200; ++iter) {
         mpfr_prec_round(z, p + 8, MPFR_RNDN);
         mpfr_set_prec(F, p);
@@ -101,6 +101,12 @@ bool newton_refine(RootBracket& b, long k) {
         if (acc >= k + 3 && p >= pfinal) {
             converged = true;
             break;
+        }
+        // Linear convergence (a root just outside the bracket, f' ~ 0):
+        // fewer than 32 bits in 16 steps; bisection (refine) is cheaper.
+        if (iter % 16 == 0) {
+            if (iter > 0 && acc < acc16 + 32) break;
+            acc16 = acc;
         }
         const bool exhausted = 2 * acc >= static_cast<long>(p) - mag - 8;
         const bool stagnating = acc > 16 && acc <= prev;
@@ -215,9 +221,18 @@ long width_log2(const RootBracket& b) {
 }
 
 void refine(RootBracket& b, long k) {
+    // Each failed Newton attempt (e.g. another root just outside the
+    // bracket: Newton then gains about a bit per step) doubles the exact
+    // bisection steps before the next attempt (4, 8, ..., 256), so a run of
+    // failures costs about as much as the bisection it replaces.
+    int steps = 4;
     while (!b.exact && width_log2(b) < k) {
-        if (newton_refine(b, k)) continue;
-        for (int i = 0; i < 4 && !b.exact; ++i) bisect(b);
+        if (newton_refine(b, k)) {
+            steps = 4;
+            continue;
+        }
+        for (int i = 0; i < steps && !b.exact; ++i) bisect(b);
+        steps = std::min(2 * steps, 256);
     }
 }
 

@@ -52,7 +52,8 @@ RootBracket make_bracket(const ZPoly& f, const IsolatedRoot& r);
 long width_log2(const RootBracket& b);
 
 /// Shrinks b so that hi - lo <= 2^-k (or b becomes exact); the result
-/// still brackets y*.
+/// still brackets y*.  Newton steps where they converge fast, exact
+/// bisection otherwise (more bisection steps after each failed Newton try).
 void refine(RootBracket& b, long k);
 
 /// Returns the exact sign of h(y*).
@@ -100,9 +101,14 @@ bool certify_bracket(const ZPoly& f, double z, long sigma, RootBracket& out);
 /// Resolves a cluster of close roots near y ~ z 2^sigma, where double
 /// evaluation of f cannot separate them: f is shifted exactly to the
 /// dyadic centre c (G(s) = 2^(kn) f((m + s)/2^k), c = m/2^k, integer Taylor
-/// shift), G's roots are approximated in double (now accurate relative to
-/// their distance from c) and certified as for certify_bracket.  Returns
-/// the certified sign-change brackets (in y), possibly none.
+/// shift), G's roots nearest to c (its smallest root scale) are
+/// approximated in double (now accurate relative to their distance from c)
+/// and certified as for certify_bracket or by the sign change between the
+/// midpoints to their neighbours; a group of still-coincident
+/// approximations is shifted to again (one chain of shifts per cluster, at
+/// most `depth` deep and 4096 shifts per call; each gains about 26 bits, so
+/// roots 2^-8000 apart relative to their size need about 300).  Returns the
+/// certified sign-change brackets (in y), possibly none.
 std::vector<RootBracket> cluster_brackets(const ZPoly& f, double z, long sigma);
 /// As above, shifting again (up to `depth` times) where a cluster persists.
 std::vector<RootBracket> cluster_brackets(const ZPoly& f, double z, long sigma, int depth);

@@ -243,6 +243,8 @@ int App::usage_error(const std::string& reason) const {
     // A reason that carries its own "(see '...')" (the family parser's) keeps
     // it as "; see '...'", so the line ends with exactly one "(see ...)".
     std::string r = reason;
+    for (char& c : r)
+        if (c == '\n' || c == '\r') c = ' ';  // one line, whatever the reason holds
     if (auto p = r.rfind(" (see '"); p != std::string::npos && r.size() >= 2 && r.compare(r.size() - 2, 2, "')") == 0)
         r = r.substr(0, p) + "; see " + r.substr(p + 6, r.size() - p - 7);
     std::fprintf(stderr, "alhazen %s: %s (see 'alhazen %s --help')\n", command_.c_str(), r.c_str(), command_.c_str());
@@ -326,7 +328,7 @@ int App::parse(int argc, char** argv) {
     }
     try {
         cli_->parse(argc, argv);
-    } catch (const CLI::ParseError& err) {
+    } catch (const std::exception& err) {  // CLI::ParseError, or anything else CLI11 throws
         std::string what = err.what();
         // Translate CLI11's messages for the cases it detects itself.
         const std::string override_tail = " was given a disallowed flag override";

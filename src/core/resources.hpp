@@ -44,9 +44,9 @@
 namespace alhazen::core {
 
 /// Bytes of GMP/MPFR memory one record may hold at once.
-inline constexpr std::size_t record_memory_limit = std::size_t{256} << 20;
+inline constexpr std::size_t record_memory_limit = std::size_t{512} << 20;
 /// Bytes of GMP/MPFR memory one record may allocate in total (work bound).
-inline constexpr std::uint64_t record_work_limit = std::uint64_t{16} << 30;
+inline constexpr std::uint64_t record_work_limit = std::uint64_t{8} << 30;
 
 /// Thrown when one record exceeds record_memory_limit or record_work_limit.
 class ResourceLimitError : public std::runtime_error {

@@ -165,6 +165,14 @@ Rec near_grazing() {  // the segment passes 2^-4095 outside the tangent point (0
     return Rec{"near grazing", {X, 1, 0, -Y, mpq_class(pow2(4095) + 1, pow2(4095)), 0}};
 }
 
+// The heaviest found: S 2^-4095 off the sphere's tangent line y = 1, L
+// 2^4095 away on it (near grazing, S near): the fast isolation does not
+// certify it and CGAL's isolation needs about 242 MiB of GMP memory.
+Rec near_grazing_close() {
+    const mpq_class e(pow2(4095) + 1, pow2(4095));
+    return Rec{"near grazing, S close", {e, 1, 0, mpq_class(-odd_bits(4096, 81)), e, 0}};
+}
+
 std::vector<Rec> heavy_records() {
     return {sym_unit(), sym_full(), sym_tiny_radius(), sym_double(), unequal(false), unequal(true), mixed(), near_grazing()};
 }
@@ -291,6 +299,20 @@ BOOST_AUTO_TEST_CASE(heaviest_records_within_the_bound_and_correct) {
             for (int i = 0; i < 3; ++i) BOOST_TEST(std::memcmp(&cert.n[i], &res.n[i], sizeof(double)) == 0);
         }
     }
+}
+
+BOOST_AUTO_TEST_CASE(heaviest_cgal_fallback_record_within_the_limits) {
+    const Rec r = near_grazing_close();
+    const Query q = query_of(r);
+    Result res = solve_exact(q);  // throws ResourceLimitError if over the budget
+    const core::ResourceUsage u = core::last_record_usage();
+    BOOST_TEST_MESSAGE(r.name << ": peak " << (u.peak_live_bytes >> 20) << " MiB live, " << (u.total_bytes >> 20)
+                              << " MiB allocated");
+    BOOST_TEST(u.peak_live_bytes <= core::record_memory_limit);
+    BOOST_TEST(u.total_bytes <= core::record_work_limit / 2);  // half the work limit: a margin of 2
+    BOOST_REQUIRE(res.classification.status == Status::reflects);
+    const double resid = reflection_residual(r, res);
+    BOOST_TEST(resid <= 1e-14, "law of reflection residual " << resid);
 }
 
 BOOST_AUTO_TEST_CASE(symmetric_records_round_to_the_closed_form) {

@@ -105,6 +105,52 @@ foreach(src IN LISTS ALHAZEN_BENCH_SOURCES)
   target_link_libraries(alhazen_${name} PRIVATE alhazen alhazen_options CGAL::CGAL PkgConfig::MPFR PkgConfig::GMP Threads::Threads)
 endforeach()
 
+# --- Python module (python/, docs/python.md) -------------------------------------
+# ALHAZEN_PYTHON: ON builds the `alhazen` package and fails loudly when
+# pybind11 or Python's development files are missing; OFF skips it; the
+# default (AUTO) builds it when both are found and says so either way.
+set(ALHAZEN_PYTHON AUTO CACHE STRING "Build the Python module: ON, OFF or AUTO (when pybind11 and Python are found)")
+if(NOT ALHAZEN_PYTHON STREQUAL "OFF")
+  # The interpreter: the first of python3 on PATH and Debian's /usr/bin/python3
+  # that imports numpy (the Python packages come from Debian), unless
+  # -DPython_EXECUTABLE=... says otherwise.
+  if(NOT Python_EXECUTABLE)
+    find_program(_alhazen_path_python python3)
+    foreach(_py IN ITEMS ${_alhazen_path_python} /usr/bin/python3)
+      execute_process(COMMAND ${_py} -c "import numpy" RESULT_VARIABLE _rc OUTPUT_QUIET ERROR_QUIET)
+      if(_rc EQUAL 0)
+        set(Python_EXECUTABLE ${_py} CACHE FILEPATH "The Python interpreter of the alhazen module")
+        break()
+      endif()
+    endforeach()
+  endif()
+  if(ALHAZEN_PYTHON STREQUAL "AUTO")
+    find_package(Python 3 COMPONENTS Interpreter Development.Module)
+    if(Python_FOUND)
+      find_package(pybind11 CONFIG QUIET)
+    endif()
+    if(Python_FOUND AND pybind11_FOUND)
+      message(STATUS "alhazen: building the Python module (pybind11 ${pybind11_VERSION}, Python ${Python_VERSION}); -DALHAZEN_PYTHON=OFF skips it")
+      set(_alhazen_python ON)
+    else()
+      message(STATUS "alhazen: NOT building the Python module: pybind11-dev or python3-dev not found (scripts/install-deps.sh installs them; -DALHAZEN_PYTHON=ON makes this an error)")
+      set(_alhazen_python OFF)
+    endif()
+  else()
+    find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+    find_package(pybind11 CONFIG REQUIRED)
+    execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy" RESULT_VARIABLE _rc OUTPUT_QUIET ERROR_QUIET)
+    if(NOT _rc EQUAL 0)
+      message(FATAL_ERROR "ALHAZEN_PYTHON=ON: ${Python_EXECUTABLE} cannot import numpy (install python3-numpy: scripts/install-deps.sh)")
+    endif()
+    message(STATUS "alhazen: building the Python module (pybind11 ${pybind11_VERSION}, ${Python_EXECUTABLE}, Python ${Python_VERSION})")
+    set(_alhazen_python ON)
+  endif()
+  if(_alhazen_python)
+    add_subdirectory(python)
+  endif()
+endif()
+
 # --- Install and export ----------------------------------------------------------
 install(TARGETS alhazen alhazen_options ${ALHAZEN_COMPONENT_TARGETS} EXPORT alhazenTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,0 +1,36 @@
+# The Python package `alhazen` (docs/python.md): the pybind11 extension
+# alhazen._core plus the pure-Python files, assembled in
+# <build>/python/alhazen/ so that PYTHONPATH=<build>/python works, and
+# installed by cmake --install under ALHAZEN_PYTHON_INSTALL_DIR.
+set(ALHAZEN_PY_DIR ${PROJECT_BINARY_DIR}/python/alhazen)
+
+pybind11_add_module(alhazen_python MODULE src/module.cpp)
+set_target_properties(alhazen_python PROPERTIES OUTPUT_NAME _core
+  LIBRARY_OUTPUT_DIRECTORY ${ALHAZEN_PY_DIR}
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(alhazen_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(alhazen_python PRIVATE alhazen alhazen_options PkgConfig::MPFR PkgConfig::GMP Threads::Threads)
+
+set(ALHAZEN_PY_FILES __init__.py dask.py __init__.pyi py.typed)
+set(_outs)
+foreach(f IN LISTS ALHAZEN_PY_FILES)
+  add_custom_command(OUTPUT ${ALHAZEN_PY_DIR}/${f}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/alhazen/${f} ${ALHAZEN_PY_DIR}/${f}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/alhazen/${f})
+  list(APPEND _outs ${ALHAZEN_PY_DIR}/${f})
+endforeach()
+add_custom_target(alhazen_python_files ALL DEPENDS ${_outs})
+add_dependencies(alhazen_python alhazen_python_files)
+
+if(NOT DEFINED ALHAZEN_PYTHON_INSTALL_DIR)
+  # Relative to the prefix, e.g. lib/python3/dist-packages (Debian) or
+  # lib/python3.11/site-packages.
+  execute_process(COMMAND ${Python_EXECUTABLE} -c
+    "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': '', 'base': ''}).lstrip('/'))"
+    OUTPUT_VARIABLE _pyplat OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(ALHAZEN_PYTHON_INSTALL_DIR ${_pyplat} CACHE STRING "Where cmake --install puts the alhazen package (relative to the prefix)")
+endif()
+install(TARGETS alhazen_python LIBRARY DESTINATION ${ALHAZEN_PYTHON_INSTALL_DIR}/alhazen)
+foreach(f IN LISTS ALHAZEN_PY_FILES)
+  install(FILES alhazen/${f} DESTINATION ${ALHAZEN_PYTHON_INSTALL_DIR}/alhazen)
+endforeach()

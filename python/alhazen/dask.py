@@ -1,0 +1,1 @@
+"""alhazen.dask — placeholder."""

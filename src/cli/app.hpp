@@ -43,7 +43,9 @@
 // Degenerate cases: an option the command did not declare is unknown (so
 // `classify --bits 1` is an error); an empty value (`--output=`) is a
 // missing value; positional arguments are filled in declaration order, any
-// beyond them are an error.
+// beyond them are an error.  Values convert in declaration order, so a
+// converter may read the target of an option declared BEFORE it (solve
+// declares --numbers before --S, whose numbers are read in that mode).
 #pragma once
 
 #include <cstdint>

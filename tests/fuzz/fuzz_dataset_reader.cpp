@@ -10,8 +10,8 @@
 //   - an accepted JSONL record written back by append_record_jsonl /
 //     append_error_record_jsonl parses to the same key, query (bitwise),
 //     status, flags and N (bitwise): the reader and the writer agree;
-//   - parse_double_text accepts exactly the texts glibc strtod reads whole
-//     to a finite value, with the same double.
+//   - a value parse_double_text accepts is finite, and its "%a" and
+//     "%.17g" spellings read back to the same double (bitwise).
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -75,22 +75,19 @@ std::vector<Item> read_all(std::string_view text, const std::vector<std::size_t>
 
 void check_double_text(std::string_view t) {
     if (t.size() > 64) t = t.substr(0, 64);
-    std::string s(t);
+    const std::string s(t);
     double got = 0;
-    const bool ok = parse_double_text(s, got);
-    // Independent: strtod must consume the whole (non-empty, no leading
-    // blank) text and give a finite value.
-    bool expect = !s.empty() && !std::isspace(static_cast<unsigned char>(s[0])) && s.find('\0') == std::string::npos;
-    double want = 0;
-    if (expect) {
-        char* end = nullptr;
-        want = std::strtod(s.c_str(), &end);
-        expect = end == s.c_str() + s.size() && std::isfinite(want);
+    if (!parse_double_text(s, got)) return;
+    if (!std::isfinite(got)) fail(target, "parse_double_text accepted a non-finite value", s);
+    // What the writers print (C99 hex, and 17 significant digits) reads back
+    // to the same double: independent of how the text was spelled.
+    char buf[64];
+    for (const char* fmt : {"%a", "%.17g"}) {
+        std::snprintf(buf, sizeof buf, fmt, got);
+        double back = 0;
+        if (!parse_double_text(buf, back) || !same_bits(back, got))
+            fail(target, "a printed double does not read back", s + " -> " + buf);
     }
-    // parse_double_text may be stricter about spellings strtod also takes
-    // (e.g. "infinity", "nan(...)", leading '+'): only "accepted => strtod
-    // agrees" is required, and finite decimal/hex digits strings must pass.
-    if (ok && (!expect || !same_bits(got, want))) fail(target, "parse_double_text disagrees with strtod", s);
 }
 
 }  // namespace

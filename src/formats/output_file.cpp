@@ -180,19 +180,27 @@ bool OutputFile::open(const std::string& path, std::string& error) {
         return false;
     }
     if (exists && S_ISLNK(st.st_mode)) {
-        char* real = ::realpath(path.c_str(), nullptr);
-        if (!real) {
+        // What the link finally denotes (stat follows every link, also the
+        // kernel's /proc/self/fd/N "magic" links behind /dev/stdout).
+        if (::stat(path.c_str(), &st) != 0) {
             int e = errno;
             error = e == ENOENT ? "cannot open " + quoted(path) + ": a symbolic link whose target does not exist"
-                                : describe("cannot resolve the symbolic link", path, e);
+                                : describe("cannot open", path, e);
             return false;
         }
-        target = real;
-        std::free(real);
-        if (::stat(target.c_str(), &st) != 0) {
-            error = describe("cannot open", path, errno);
-            return false;
+        if (S_ISREG(st.st_mode)) {
+            // A regular file is replaced in ITS directory: the real path is needed.
+            char* real = ::realpath(path.c_str(), nullptr);
+            if (!real) {
+                error = describe("cannot resolve the symbolic link", path, errno);
+                return false;
+            }
+            target = real;
+            std::free(real);
         }
+        // Otherwise (device, FIFO, pipe, socket, directory) the link itself is
+        // opened below: open() follows it, including magic links to a pipe
+        // that have no path of their own.
     }
     target_ = target;
     if (exists && S_ISDIR(st.st_mode)) {

@@ -14,9 +14,11 @@
 //     THROUGH, like the shell's `>` (opened O_WRONLY without O_CREAT or
 //     O_TRUNC; a FIFO's open waits for a reader).  The node is never
 //     replaced or removed;
-//   - a symbolic link: resolved (realpath) and the rules above applied to
-//     what it points to; the link itself is never replaced.  A dangling link
-//     is refused (error naming the path);
+//   - a symbolic link: the rules above applied to what it finally points to
+//     (a regular file is replaced atomically in its own directory, found by
+//     realpath; anything else is opened through the link, so /dev/stdout ->
+//     /proc/self/fd/1 -> a pipe works); the link itself is never replaced.
+//     A dangling link is refused (error naming the path);
 //   - a directory (or a name whose directory does not exist): an error
 //     naming the path.
 // Every open/write/flush/fsync/close/rename error is reported: write()

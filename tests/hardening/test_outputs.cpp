@@ -16,7 +16,8 @@
 //   - a FIFO stays a FIFO and its reader gets exactly the bytes;
 //   - a symlink stays a symlink (same link text) and what it points to gets
 //     the content (a regular file replaced atomically, a device written
-//     through);
+//     through, a pipe behind a /proc/self/fd link, like /dev/stdout, written
+//     through: the link points to this test's own pipe);
 //   - a directory target, a missing directory and a dangling link are
 //     errors naming the path, and nothing is created;
 //   - a regular file is replaced atomically: the new content, the old mode,
@@ -249,6 +250,34 @@ BOOST_AUTO_TEST_CASE(api_symlink_to_regular_file_stays_a_link) {
     BOOST_TEST(link_text(dir.file("link")) == "real.txt");
     BOOST_TEST(slurp_file(dir.file("real.txt")) == "through the link\n");
     BOOST_TEST(extra_entries(dir.path, {"real.txt", "link"}).empty());
+}
+
+BOOST_AUTO_TEST_CASE(api_symlink_to_a_pipe_like_dev_stdout) {
+    // /dev/stdout is a link to /proc/self/fd/1, a "magic" link to a pipe that
+    // has no path of its own (realpath fails).  Here: a link in the temp dir
+    // to /proc/self/fd/W, W the write end of this test's own pipe.
+    TempDir dir("outputs");
+    int fds[2];
+    BOOST_REQUIRE(::pipe(fds) == 0);
+    const std::string link = dir.file("stdout");
+    BOOST_REQUIRE(::symlink(("/proc/self/fd/" + std::to_string(fds[1])).c_str(), link.c_str()) == 0);
+    std::string err;
+    {
+        OutputFile f;
+        BOOST_REQUIRE_MESSAGE(f.open(link, err), err);
+        BOOST_TEST((f.kind() == OutputFile::Kind::write_through));
+        BOOST_TEST(f.write("through the pipe\n"));
+        BOOST_TEST(f.commit(err), err);
+    }
+    ::close(fds[1]);
+    std::string got;
+    char buf[256];
+    ssize_t n;
+    while ((n = ::read(fds[0], buf, sizeof buf)) > 0) got.append(buf, static_cast<std::size_t>(n));
+    ::close(fds[0]);
+    BOOST_TEST(got == "through the pipe\n");
+    BOOST_TEST(file_type(link) == S_IFLNK);
+    BOOST_TEST(extra_entries(dir.path, {"stdout"}).empty());
 }
 
 BOOST_AUTO_TEST_CASE(api_fifo_stays_a_fifo_and_the_reader_gets_the_bytes) {

@@ -34,3 +34,18 @@ install(TARGETS alhazen_python LIBRARY DESTINATION ${ALHAZEN_PYTHON_INSTALL_DIR}
 foreach(f IN LISTS ALHAZEN_PY_FILES)
   install(FILES alhazen/${f} DESTINATION ${ALHAZEN_PYTHON_INSTALL_DIR}/alhazen)
 endforeach()
+
+# --- pytest, one CTest entry per tests/python/test_*.py -----------------------
+# A missing dependency (pytest, dask, distributed) fails the test: it is never skipped.
+if(ALHAZEN_BUILD_TESTS)
+  enable_testing()
+  file(GLOB _pytests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/python/test_*.py)
+  foreach(t IN LISTS _pytests)
+    get_filename_component(name ${t} NAME_WE)
+    add_test(NAME python.${name}
+      COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider -W error::pytest.PytestUnraisableExceptionWarning ${t}
+      WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+    set_tests_properties(python.${name} PROPERTIES LABELS python TIMEOUT 600
+      ENVIRONMENT "ALHAZEN_BUILD_DIR=${PROJECT_BINARY_DIR};ALHAZEN_CLI=$<TARGET_FILE:alhazen_cli>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

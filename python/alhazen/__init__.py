@@ -146,9 +146,9 @@ def _prepare(S, L, center, radius):
     """Returns (arrays, n, text): the four inputs as row arrays, the row count, and whether text is needed."""
     arrs = [_rows(S, "S", True), _rows(L, "L", True), _rows(center, "center", True), _rows(radius, "radius", False)]
     names = ("S", "L", "center", "radius")
-    lens = {a.shape[0] for a in arrs}
-    n = max(lens)
-    if lens - {1, n}:
+    lens = {a.shape[0] for a in arrs} - {1}
+    n = lens.pop() if len(lens) == 1 else 1
+    if lens:
         raise ValueError("cannot broadcast row counts " + ", ".join(f"{k}: {a.shape[0]}" for k, a in zip(names, arrs)))
     text = False
     for k, a in zip(names, arrs):
@@ -187,11 +187,23 @@ def _fields(arrs, n):
         raise ValueError(f"number text must be ASCII: {e}") from None
 
 
+_FIELDS = (("sx", "sy", "sz"), ("lx", "ly", "lz"), ("cx", "cy", "cz"), ("r",))
+
+
 def _doubles(arrs, n):
+    """Returns the inputs as contiguous float64 (n, 3)/(n,) arrays; raises ValueError naming the first
+    non-finite input (record, field), before any work, as the library's require_finite does."""
     out = []
-    for a, vec in zip(arrs, (True, True, True, False)):
-        a = _np.broadcast_to(a.astype(_np.float64, copy=False), (n, 3) if vec else (n,))
-        out.append(_np.ascontiguousarray(a))
+    for a, vec, names in zip(arrs, (True, True, True, False), _FIELDS):
+        a = a.astype(_np.float64, copy=False)
+        bad = ~_np.isfinite(a)
+        if bad.any():
+            idx = _np.argwhere(bad)[0]
+            row = int(idx[0])
+            field = names[int(idx[1])] if vec else names[0]
+            what = "NaN" if _np.isnan(a[tuple(idx)]) else "infinite"
+            raise ValueError(f"record {row}: input {field} is {what} (every input must be finite)")
+        out.append(_np.ascontiguousarray(_np.broadcast_to(a, (n, 3) if vec else (n,))))
     return out
 
 
@@ -332,7 +344,7 @@ def generate_file(file, families=None, count=1000, seed=1, shard=(1, 1), *, form
                                int(bits), int(threads))
 
 
-def verify(dataset, n, status, *, implementation="python", max_ulps=None) -> dict:
+def verify(dataset, n, status, *, implementation="python", max_ulps=None, max_misclassified=None) -> dict:
     """Returns the report of checking answers against a certified dataset, as a dict.
 
     The dict is the JSON report of `alhazen verify --report-json` (schema
@@ -340,7 +352,9 @@ def verify(dataset, n, status, *, implementation="python", max_ulps=None) -> dic
     n: (m, 3) float64 answers; status: (m,) codes (0 reflects, 1 shadowed,
     2 invalid, 3 none = "no reflection" without a reason) or names, one per
     dataset record that is not an error record, in dataset order.
-    max_ulps: FAIL when an N is more than this many ulps off (default: no limit).
+    max_ulps: FAIL when an N is more than this many ulps off; max_misclassified:
+    FAIL when more answers than this have the wrong status (defaults: no
+    limit, as the CLI's --max-ulps and --max-misclassified).
     """
     import os  # noqa: PLC0415
 
@@ -363,5 +377,6 @@ def verify(dataset, n, status, *, implementation="python", max_ulps=None) -> dic
     if st.ndim != 1 or nn.shape != (st.shape[0], 3):
         raise ValueError(f"n must have shape (m, 3) and status (m,); got {nn.shape} and {st.shape}")
     limit = (2 ** 64 - 1) if max_ulps is None else int(max_ulps)
-    text = _core.verify_arrays(os.fspath(dataset), st, nn, str(implementation), limit)
+    mis = (2 ** 64 - 1) if max_misclassified is None else int(max_misclassified)
+    text = _core.verify_arrays(os.fspath(dataset), st, nn, str(implementation), limit, mis)
     return _json.loads(text)

@@ -404,7 +404,8 @@ py::dict generate_file(const std::string& out_path, const std::string& families,
 // order for every non-error record of `dataset`; returns the JSON report
 // text of `alhazen verify --report-json` for implementation `name`.
 std::string verify_arrays(const std::string& dataset, const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>& status,
-                          const F64In& n, const std::string& name, std::uint64_t max_ulps) {
+                          const F64In& n, const std::string& name, std::uint64_t max_ulps,
+                          std::uint64_t max_misclassified) {
     if (status.ndim() != 1) throw std::invalid_argument("status must be one-dimensional");
     const std::size_t m = static_cast<std::size_t>(status.shape(0));
     const double* pn = rows(n, status.shape(0), 3, "n");
@@ -414,6 +415,7 @@ std::string verify_arrays(const std::string& dataset, const py::array_t<std::uin
     if (!in) throw std::invalid_argument("cannot open dataset '" + dataset + "'");
     datasets::VerifyOptions vopt;
     vopt.max_ulps = max_ulps;
+    vopt.max_misclassified = max_misclassified;
     datasets::Verifier v(vopt);
     datasets::DatasetReader reader(in);
     datasets::DatasetRecord rec;

@@ -81,7 +81,8 @@ int run_generate(int argc, char** argv) {
     app.text("-o,--output", "FILE", output,
              "write FILE (a regular file atomically: a unique temporary\n"
              "renamed on success; a device or FIFO written through) and\n"
-             "FILE.manifest.json; default standard output ('-'), no manifest");
+             "FILE.manifest.json (a regular FILE only); default standard output ('-'),\n"
+             "no manifest");
     app.text("--manifest", "FILE", manifest, "write the manifest to FILE (also with standard output)");
     app.custom("--shard", "K/N",
                "write only shard K of N (1 <= K <= N): the N shards\n"
@@ -112,7 +113,6 @@ int run_generate(int argc, char** argv) {
     }
     const int progress = progress_on ? 1 : progress_off ? 0 : -1;  // -1 automatic
     if (output == "-") output.clear();
-    if (!output.empty() && manifest.empty()) manifest = output + ".manifest.json";
     const bool show = progress == 1 || (progress == -1 && isatty(fileno(stderr)));
 
     formats::OutputFile outfile;
@@ -123,6 +123,10 @@ int run_generate(int argc, char** argv) {
             return 1;
         }
     }
+    // The default manifest FILE.manifest.json only beside a regular file: a
+    // device, FIFO or pipe output (e.g. /dev/null) gets none unless --manifest.
+    if (!output.empty() && manifest.empty() && outfile.kind() == formats::OutputFile::Kind::atomic_replace)
+        manifest = output + ".manifest.json";
     std::FILE* out = outfile.stream();
     auto t0 = std::chrono::steady_clock::now();
     auto last = t0;

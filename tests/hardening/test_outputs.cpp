@@ -18,6 +18,8 @@
 //     the content (a regular file replaced atomically, a device written
 //     through, a pipe behind a /proc/self/fd link, like /dev/stdout, written
 //     through: the link points to this test's own pipe);
+//   - a device, FIFO or pipe --output gets no default manifest beside it
+//     (FILE.manifest.json only beside a regular file);
 //   - a directory target, a missing directory and a dangling link are
 //     errors naming the path, and nothing is created;
 //   - a regular file is replaced atomically: the new content, the old mode,
@@ -370,6 +372,9 @@ BOOST_AUTO_TEST_CASE(cli_generate_to_special_files) {
         BOOST_TEST((r.exited && r.code == 0), describe(r) << " " << r.err);
         r = run_process(gen("7", "5", {"--output", dir.file("link_to_null")}), "", dir, 120);
         BOOST_TEST((r.exited && r.code == 0), describe(r) << " " << r.err);
+        // No default manifest beside a device (it would be a regular file in /dev for /dev/null).
+        BOOST_TEST(!file_exists(dir.file("link_to_null.manifest.json")));
+        BOOST_TEST(!file_exists(dir.file("null.manifest.json")));
         r = run_process(gen("7", "5", {"--output", dir.file("full")}), "", dir, 120);
         BOOST_TEST((r.exited && r.code == 1), "--output full: " << describe(r));
         BOOST_TEST(r.err.find(dir.file("full")) != std::string::npos, r.err);

@@ -356,7 +356,6 @@ bool fast_double(std::string_view t, double& d) {
     return dyadic_double(m / five, net, d);
 }
 
-
 const char* const overflow_message =
     "the value overflows binary64 (its magnitude rounds to 2^1024 or more; the largest finite binary64 value is "
     "about 1.7976931348623157e308)";

@@ -30,6 +30,11 @@
 // 4. The CLI under a 1 GiB address-space limit: a file of good records
 //    with the heavy ones among them is answered completely (exit 0, not a
 //    signal), every good answer equal to an unlimited run's.
+// 5. The CLI under tighter limits (160-400 MiB) with the heaviest record
+//    (242 MiB) between good ones: never a signal; the good answers are
+//    always written; the heavy one is answered or becomes an error record
+//    naming its line (std::bad_alloc caught per record, exit 1).
+// Tests 3-5 are skipped under ASan/TSan (RLIMIT_AS).
 #define BOOST_TEST_MODULE hardening_resources
 #include <boost/test/unit_test.hpp>
 
@@ -382,6 +387,19 @@ BOOST_AUTO_TEST_CASE(over_budget_is_a_resource_error_then_the_thread_recovers) {
 
 namespace {
 
+// RLIMIT_AS tests are meaningless under ASan/TSan (they reserve terabytes
+// of address space and abort on a failed allocation by design).
+bool sanitized_build() {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    return true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+    return true;
+#endif
+#endif
+    return false;
+}
+
 // Runs body() in a forked child with RLIMIT_AS = current size + extra MiB;
 // returns how the child ended.  body returns the exit code.
 template <class F>
@@ -415,6 +433,10 @@ alhazen_test::ProcessResult in_limited_child(long extra_mib, F body) {
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(gmp_and_mpfr_allocation_failure_throws_bad_alloc) {
+    if (sanitized_build()) {
+        BOOST_TEST_MESSAGE("skipped under a sanitizer (RLIMIT_AS)");
+        return;
+    }
     const Query good_q = query_of(sym_full());
     const Result good = solve_exact(good_q);
     alhazen_test::ProcessResult r = in_limited_child(256, [&]() -> int {
@@ -455,6 +477,10 @@ BOOST_AUTO_TEST_CASE(gmp_and_mpfr_allocation_failure_throws_bad_alloc) {
 }
 
 BOOST_AUTO_TEST_CASE(cli_answers_every_record_under_a_memory_limit) {
+    if (sanitized_build()) {
+        BOOST_TEST_MESSAGE("skipped under a sanitizer (RLIMIT_AS)");
+        return;
+    }
     alhazen_test::TempDir dir("resources");
     BOOST_REQUIRE(!dir.path.empty());
     std::ostringstream in;
@@ -478,4 +504,61 @@ BOOST_AUTO_TEST_CASE(cli_answers_every_record_under_a_memory_limit) {
     BOOST_TEST(lines == n);
     BOOST_TEST(limited.out == free_run.out);
     BOOST_TEST(limited.out.find("\"status\":\"error\"") == std::string::npos);
+}
+
+namespace {
+
+std::vector<std::string> split_lines(const std::string& s) {
+    std::vector<std::string> out;
+    std::istringstream in(s);
+    for (std::string l; std::getline(in, l);) out.push_back(l);
+    return out;
+}
+
+}  // namespace
+
+// The heaviest record (about 242 MiB of GMP memory) between good records,
+// under address-space limits of 160, 240, 320 and 400 MiB: the tool never dies by a
+// signal; at every limit each good record's answer is written, equal to an
+// unlimited run's; the heavy record is either answered identically or an
+// error record naming its line (std::bad_alloc caught: "memory exhausted");
+// and at the lowest limits it is that error record (the path is exercised).
+BOOST_AUTO_TEST_CASE(cli_out_of_memory_record_becomes_an_error_record) {
+    if (sanitized_build()) {
+        BOOST_TEST_MESSAGE("skipped under a sanitizer (RLIMIT_AS)");
+        return;
+    }
+    alhazen_test::TempDir dir("resources_oom");
+    BOOST_REQUIRE(!dir.path.empty());
+    const std::string input = dir.file("in.txt");
+    alhazen_test::write_file(input, "2 0 0 0 2 0\n" + line_of(near_grazing_close()) + "\n3 1 0 -1 4 0.5\n" +
+                                        line_of(unequal(true)) + "\n");
+    const std::vector<std::string> argv = {ALHAZEN_CLI_PATH, "solve", "--threads", "1", input};
+    const alhazen_test::ProcessResult free_run = alhazen_test::run_process(argv, "", dir, 600);
+    BOOST_REQUIRE_MESSAGE(free_run.exited && free_run.code == 0, alhazen_test::describe(free_run));
+    const std::vector<std::string> want = split_lines(free_run.out);
+    BOOST_REQUIRE(want.size() == 4u);
+    int error_runs = 0;
+    for (long mib = 160; mib <= 400; mib += 80) {
+        BOOST_TEST_CONTEXT("RLIMIT_AS " << mib << " MiB") {
+            const alhazen_test::ProcessResult r = alhazen_test::run_process(argv, "", dir, 600, mib);
+            BOOST_TEST(r.exited, "ended by " << alhazen_test::describe(r));
+            if (!r.exited) continue;
+            const std::vector<std::string> got = split_lines(r.out);
+            BOOST_REQUIRE(got.size() == 4u);
+            BOOST_TEST(got[0] == want[0]);
+            BOOST_TEST(got[2] == want[2]);
+            BOOST_TEST(got[3] == want[3]);
+            if (got[1] == want[1]) {
+                BOOST_TEST(r.code == 0);
+            } else {
+                ++error_runs;
+                BOOST_TEST(got[1].find("{\"line\":2,\"status\":\"error\"") == 0u, got[1]);
+                BOOST_TEST(got[1].find("line 2: ") != std::string::npos);
+                BOOST_TEST(r.code == 1);
+            }
+        }
+    }
+    BOOST_TEST_MESSAGE(error_runs << " of 4 limits made the heavy record an error record");
+    BOOST_TEST(error_runs >= 1, "no limit made the heavy record fail: the error path was not exercised");
 }

@@ -25,6 +25,10 @@
 //   - a regular file is replaced atomically: the new content, the old mode,
 //     no temporary left; abort and the destructor leave the old file and no
 //     temporary;
+//   - every command whose standard output is a full device (a write
+//     error: ENOSPC) exits 1 and reports a write error on standard output (issue 14, item 5:
+//     verify, plot and bench used to exit 0 with the report lost), and so
+//     does every --output to the full device;
 //   - two concurrent generate runs (different seeds) to the same --output
 //     leave exactly one run's complete output and the manifest of that same
 //     run (`alhazen verify --check-manifest` passes).
@@ -458,4 +462,55 @@ BOOST_AUTO_TEST_CASE(cli_concurrent_generate_publishes_one_complete_run) {
                 BOOST_TEST((n.empty() || n[0] != '.'), "temporary left behind: " << n);
         }
     }
+}
+
+BOOST_AUTO_TEST_CASE(cli_write_errors_on_every_command) {
+    TempDir dir("outputs");
+    if (!is_root_able_to_mknod(dir)) {
+        BOOST_TEST_MESSAGE("mknod not permitted (not root): write-error cases skipped");
+        return;
+    }
+    BOOST_REQUIRE(make_char_device(dir, "full", 7));
+    const std::string full = dir.file("full");
+    // A small input and a small dataset, written first to regular files.
+    write_file(dir.file("in.txt"), "2 0 0 0 2 0\n3 0 0 -2 0.5 0\n");
+    ProcessResult g = run_process(gen("3", "2", {"--output", dir.file("d.jsonl")}), "", dir, 120);
+    BOOST_REQUIRE((g.exited && g.code == 0));
+    const std::string A = ALHAZEN_CLI_PATH;
+    const std::vector<std::vector<std::string>> to_stdout = {
+        {A, "solve", dir.file("in.txt")},
+        {A, "classify", dir.file("in.txt")},
+        gen("3", "2", {}),
+        {A, "verify", dir.file("d.jsonl"), "--implementation", "fast"},
+        {A, "verify", "--check-manifest", dir.file("d.jsonl.manifest.json")},
+        {A, "plot", "query", "--S", "2,0,0", "--L", "0,2,0"},
+        {A, "plot", "map", "--L", "3,0,0", "--grid", "4x3"},
+        {A, "bench", "--count", "1", "--exact-count", "1", "--reps", "1", "--families", "generic"},
+        {A, "--help"},
+    };
+    for (const auto& argv : to_stdout) {
+        BOOST_TEST_CONTEXT(argv[1] << (argv.size() > 2 ? " " + argv[2] : "") << " > full device") {
+            pid_t pid = spawn(argv, "", full, dir.file("err"));
+            BOOST_REQUIRE(pid > 0);
+            ProcessResult r;
+            wait_with_deadline(pid, 300, r);
+            r.err = slurp_file(dir.file("err"));
+            BOOST_TEST((r.exited && r.code == 1), describe(r) << "; stderr: " << r.err);
+            BOOST_TEST(r.err.find("write") != std::string::npos, "no write error reported: " << r.err);
+            BOOST_TEST(r.err.find("standard output") != std::string::npos, r.err);
+        }
+    }
+    const std::vector<std::vector<std::string>> to_output = {
+        {A, "solve", dir.file("in.txt"), "--output", full},
+        {A, "plot", "query", "--S", "2,0,0", "--L", "0,2,0", "--output", full},
+        {A, "bench", "--count", "1", "--exact-count", "1", "--reps", "1", "--families", "generic", "--output", full},
+    };
+    for (const auto& argv : to_output) {
+        BOOST_TEST_CONTEXT(argv[1] << " --output full device") {
+            ProcessResult r = run_process(argv, "", dir, 300);
+            BOOST_TEST((r.exited && r.code == 1), describe(r) << "; stderr: " << r.err);
+            BOOST_TEST(r.err.find(full) != std::string::npos, r.err);
+        }
+    }
+    BOOST_TEST(file_type(full) == S_IFCHR);
 }

@@ -104,8 +104,9 @@ bool make_char_device(const TempDir& dir, const std::string& name, unsigned mino
 struct FifoReader {
     std::string got;
     std::thread th;
-    explicit FifoReader(const std::string& path) {
-        th = std::thread([this, path] {
+    std::string path;
+    explicit FifoReader(const std::string& p) : path(p) {
+        th = std::thread([this] {
             int fd = ::open(path.c_str(), O_RDONLY);
             if (fd < 0) return;
             char buf[65536];
@@ -114,8 +115,14 @@ struct FifoReader {
             ::close(fd);
         });
     }
+    // Joins the reader; a reader still waiting in open() (no writer ever
+    // came, e.g. the writer failed first) is released by opening the FIFO
+    // for writing once (non-blocking: fails harmlessly when nobody reads).
     void join() {
-        if (th.joinable()) th.join();
+        if (!th.joinable()) return;
+        int fd = ::open(path.c_str(), O_WRONLY | O_NONBLOCK);
+        if (fd >= 0) ::close(fd);
+        th.join();
     }
     ~FifoReader() { join(); }
 };
@@ -140,11 +147,6 @@ ProcessResult run_with_fifo_reader(const std::vector<std::string>& argv, const s
                                    std::string& got) {
     FifoReader reader(fifo);
     ProcessResult r = run_process(argv, "", dir, 120);
-    if (r.timed_out) {
-        // Unblock a reader still waiting for a writer.
-        int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
-        if (fd >= 0) ::close(fd);
-    }
     reader.join();
     got = reader.got;
     return r;

@@ -20,6 +20,7 @@
 #include <gmp.h>
 #include <mpfr.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -50,12 +51,91 @@ using F64In = py::array_t<double, py::array::c_style | py::array::forcecast>;
 constexpr std::uint8_t status_error = 255;
 constexpr double nan_v = std::numeric_limits<double>::quiet_NaN();
 
+int hex_digit(char c) noexcept {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+}
+
+// The fast case of outward(): a hexadecimal float whose directed rounding is
+// a normal double (or zero).  Returns false (caller falls back to MPFR) for
+// any other text, a subnormal or an overflowing result.  The first 15 or 16
+// significant hex digits are kept exactly in m, the rest only as a sticky
+// bit, so the rounding is exact.
+bool hex_outward(const std::string& t, bool up, double& out) noexcept {
+    const char* p = t.c_str();
+    bool neg = false;
+    if (*p == '-' || *p == '+') neg = *p++ == '-';
+    if (p[0] != '0' || (p[1] != 'x' && p[1] != 'X')) return false;
+    p += 2;
+    std::uint64_t m = 0;
+    long shift = 0;
+    bool sticky = false, any = false, dot = false;
+    for (;; ++p) {
+        if (*p == '.') {
+            if (dot) return false;
+            dot = true;
+            continue;
+        }
+        const int v = hex_digit(*p);
+        if (v < 0) break;
+        any = true;
+        if (m >> 59) {
+            sticky = sticky || v != 0;
+            if (!dot) shift += 4;
+        } else {
+            m = m * 16 + static_cast<std::uint64_t>(v);
+            if (dot) shift -= 4;
+        }
+    }
+    if (!any) return false;
+    long e = 0;
+    if (*p == 'p' || *p == 'P') {
+        ++p;
+        bool eneg = false;
+        if (*p == '-' || *p == '+') eneg = *p++ == '-';
+        if (*p < '0' || *p > '9') return false;
+        for (; *p >= '0' && *p <= '9'; ++p) {
+            e = e * 10 + (*p - '0');
+            if (e > 10000000) return false;
+        }
+        if (eneg) e = -e;
+    }
+    if (*p) return false;
+    if (m == 0) {
+        if (sticky) return false;
+        out = 0.0;
+        return true;
+    }
+    const bool away = up != neg;  // round the magnitude up
+    int nb = 64 - __builtin_clzll(m);
+    int drop = nb > 53 ? nb - 53 : 0;
+    std::uint64_t q = m >> drop;
+    const bool inexact = sticky || (drop > 0 && (m & ((std::uint64_t{1} << drop) - 1)) != 0);
+    if (inexact && away) {
+        ++q;
+        if (q >> 53) {
+            q >>= 1;
+            ++drop;
+        }
+    }
+    const long exp2 = shift + e + drop;
+    const long top = exp2 + (64 - __builtin_clzll(q)) - 1;
+    if (top < -1022 || top > 1023) return false;
+    const double mag = std::ldexp(static_cast<double>(q), static_cast<int>(exp2));
+    out = neg ? -mag : mag;
+    return true;
+}
+
 // Returns `text` (an exact enclosure endpoint: hex float, decimal integer or
 // p/q) rounded to binary64 in direction `rnd` (MPFR_RNDD or MPFR_RNDU):
 // guaranteed <= (RNDD) or >= (RNDU) the exact value.  Directed roundings
 // compose, so rounding to 53 bits and then to the (coarser) subnormal grid
 // is still the directed rounding.
 double outward(const std::string& text, mpfr_rnd_t rnd) {
+    double fast = 0;
+    if (hex_outward(text, rnd == MPFR_RNDU, fast)) return fast;
     mpfr_t x;
     mpfr_init2(x, 53);
     int bad = 0;
@@ -96,17 +176,17 @@ std::vector<Query> double_queries(const F64In& s, const F64In& l, const F64In& c
     const double* pl = rows(l, n, 3, "L");
     const double* pc = rows(c, n, 3, "center");
     const double* pr = rows(r, n, 1, "radius");
-    std::vector<Query> qs(static_cast<std::size_t>(n));
     py::gil_scoped_release nogil;
-    for (std::size_t i = 0; i < qs.size(); ++i) {
+    std::vector<Query> qs(static_cast<std::size_t>(n));
+    parallel::parallel_for(qs.size(), parallel::resolve_threads(0, qs.size() / 4096 + 1), [&](std::size_t i, unsigned) {
         Query& q = qs[i];
-        for (int k = 0; k < 3; ++k) {
+        for (std::size_t k = 0; k < 3; ++k) {
             q.s[k] = Number(ps[3 * i + k]);
             q.l[k] = Number(pl[3 * i + k]);
             q.center[k] = Number(pc[3 * i + k]);
         }
         q.radius = Number(pr[i]);
-    }
+    });
     return qs;
 }
 
@@ -157,10 +237,38 @@ py::array_t<T> make(std::size_t n, std::size_t cols) {
     return py::array_t<T>(std::vector<py::ssize_t>{static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(cols)});
 }
 
-// Fills the result arrays from `res` (GIL released by the caller) and
-// returns them with the errors list and, when asked, the enclosure texts.
-py::dict results_to_arrays(const std::vector<Result>& res, bool want_text, unsigned threads) {
-    const std::size_t n = res.size();
+// Makes `r` the failed answer of record i (call only inside a catch block):
+// nothing but its error, the reason parallel::failure_reason() gives (as
+// solve_batch records it), also appended to `errors`.
+void record_failure(Result& r, std::size_t i, std::vector<std::pair<std::size_t, std::string>>& errors) noexcept {
+    r = Result();
+    try {
+        r.error = parallel::failure_reason();
+    } catch (...) {
+        r.error = "out of memory";
+    }
+    try {
+        errors.emplace_back(i, r.error);
+    } catch (...) {
+    }
+}
+
+// Solves n queries, query(i) giving record i, and writes each answer
+// straight into new NumPy arrays: the loop of solve_batch (parallel_for
+// over solve(), a record whose solve throws gets its error, every other
+// record its answer, the answers identical for any thread count) without
+// the intermediate std::vector<Result>.  Throws std::invalid_argument,
+// before any work, when bits is outside [1, max_bits].  Returns the dict
+// behind alhazen.SolveResult.
+template <class QueryAt>
+py::dict solve_into(std::size_t n, const QueryAt& query, const std::string& path, int bits, unsigned threads,
+                    bool want_text) {
+    const Path p = parse_path(path);
+    if (bits < 1 || bits > max_bits)
+        throw std::invalid_argument("bits must be in [1, " + std::to_string(max_bits) + "], not " + std::to_string(bits));
+    SolveOptions opt;
+    opt.bits = bits;
+    opt.want_enclosure = true;
     auto status = make<std::uint8_t>(n, 0);
     auto flags = make<std::uint16_t>(n, 0);
     auto nn = make<double>(n, 3);
@@ -173,26 +281,40 @@ py::dict results_to_arrays(const std::vector<Result>& res, bool want_text, unsig
     double* plo = lo.mutable_data();
     double* phi = hi.mutable_data();
     bool* pe = exact.mutable_data();
+    std::vector<std::array<Enclosure, 3>> texts(want_text ? n : 0);
+    const unsigned t = parallel::resolve_threads(threads, n);
+    std::vector<std::vector<std::pair<std::size_t, std::string>>> errors(t);
     {
         py::gil_scoped_release nogil;
-        parallel::parallel_for(n, parallel::resolve_threads(threads, n / 256 + 1), [&](std::size_t i, unsigned) {
-            const Result& r = res[i];
+        parallel::parallel_for(n, t, [&](std::size_t i, unsigned w) {
+            Result r;
+            try {
+                r = solve(query(i), p, opt);
+                for (std::size_t k = 0; k < 3; ++k) {
+                    const bool enc = r.classification.status == Status::reflects && !r.enclosure[k].lo.empty();
+                    plo[3 * i + k] = enc ? outward(r.enclosure[k].lo, MPFR_RNDD) : nan_v;
+                    phi[3 * i + k] = enc ? outward(r.enclosure[k].hi, MPFR_RNDU) : nan_v;
+                }
+            } catch (...) {
+                record_failure(r, i, errors[w]);
+            }
             const bool ok = r.error.empty();
             const bool refl = ok && r.classification.status == Status::reflects;
             ps[i] = ok ? static_cast<std::uint8_t>(r.classification.status) : status_error;
             pf[i] = ok ? r.classification.flags.bits : 0;
             pe[i] = refl && r.n_exact;
-            for (int k = 0; k < 3; ++k) {
+            for (std::size_t k = 0; k < 3; ++k) {
                 pn[3 * i + k] = refl ? r.n[k] : nan_v;
-                const bool enc = refl && !r.enclosure[k].lo.empty();
-                plo[3 * i + k] = enc ? outward(r.enclosure[k].lo, MPFR_RNDD) : nan_v;
-                phi[3 * i + k] = enc ? outward(r.enclosure[k].hi, MPFR_RNDU) : nan_v;
+                if (!refl) plo[3 * i + k] = phi[3 * i + k] = nan_v;
             }
+            if (want_text && refl) texts[i] = std::move(r.enclosure);
         });
     }
-    py::list errors;
-    for (std::size_t i = 0; i < n; ++i)
-        if (!res[i].error.empty()) errors.append(py::make_tuple(i, res[i].error));
+    std::vector<std::pair<std::size_t, std::string>> all;
+    for (auto& e : errors) all.insert(all.end(), e.begin(), e.end());
+    std::sort(all.begin(), all.end());
+    py::list err_list;
+    for (const auto& e : all) err_list.append(py::make_tuple(e.first, e.second));
     py::dict d;
     d["status"] = status;
     d["flags"] = flags;
@@ -200,16 +322,17 @@ py::dict results_to_arrays(const std::vector<Result>& res, bool want_text, unsig
     d["lo"] = lo;
     d["hi"] = hi;
     d["exact"] = exact;
-    d["errors"] = errors;
+    d["errors"] = err_list;
     if (want_text) {
         py::array text(py::dtype("O"), std::vector<py::ssize_t>{static_cast<py::ssize_t>(n), 3, 2});
-        auto t = text.mutable_unchecked<py::object, 3>();
+        auto tx = text.mutable_unchecked<py::object, 3>();
         for (std::size_t i = 0; i < n; ++i)
             for (py::ssize_t k = 0; k < 3; ++k) {
-                const Enclosure& e = res[i].enclosure[static_cast<std::size_t>(k)];
-                const bool has = res[i].error.empty() && res[i].classification.status == Status::reflects;
-                t(static_cast<py::ssize_t>(i), k, 0) = has ? py::object(py::str(e.lo)) : py::object(py::none());
-                t(static_cast<py::ssize_t>(i), k, 1) = has ? py::object(py::str(e.hi)) : py::object(py::none());
+                const Enclosure& e = texts[i][static_cast<std::size_t>(k)];
+                const bool has = ps[i] == static_cast<std::uint8_t>(Status::reflects);
+                const auto ii = static_cast<py::ssize_t>(i);
+                tx(ii, k, 0) = has ? py::object(py::str(e.lo)) : py::object(py::none());
+                tx(ii, k, 1) = has ? py::object(py::str(e.hi)) : py::object(py::none());
             }
         d["enclosure_text"] = text;
     }
@@ -218,21 +341,27 @@ py::dict results_to_arrays(const std::vector<Result>& res, bool want_text, unsig
 
 py::dict solve_queries(const std::vector<Query>& qs, const std::string& path, int bits, unsigned threads,
                        bool want_text) {
-    const Path p = parse_path(path);
-    SolveOptions opt;
-    opt.bits = bits;
-    opt.want_enclosure = true;
-    std::vector<Result> res;
-    {
-        py::gil_scoped_release nogil;
-        res = solve_batch(qs, p, opt, threads);
-    }
-    return results_to_arrays(res, want_text, threads);
+    return solve_into(qs.size(), [&qs](std::size_t i) -> const Query& { return qs[i]; }, path, bits, threads, want_text);
 }
 
 py::dict solve_double(const F64In& s, const F64In& l, const F64In& c, const F64In& r, const std::string& path,
                       int bits, unsigned threads, bool want_text) {
-    return solve_queries(double_queries(s, l, c, r), path, bits, threads, want_text);
+    const py::ssize_t n = s.ndim() == 2 ? s.shape(0) : -1;
+    const double* ps = rows(s, n, 3, "S");
+    const double* pl = rows(l, n, 3, "L");
+    const double* pc = rows(c, n, 3, "center");
+    const double* pr = rows(r, n, 1, "radius");
+    auto query = [=](std::size_t i) {
+        Query q;
+        for (std::size_t k = 0; k < 3; ++k) {
+            q.s[k] = Number(ps[3 * i + k]);
+            q.l[k] = Number(pl[3 * i + k]);
+            q.center[k] = Number(pc[3 * i + k]);
+        }
+        q.radius = Number(pr[i]);
+        return q;
+    };
+    return solve_into(static_cast<std::size_t>(n), query, path, bits, threads, want_text);
 }
 
 py::dict solve_text(const py::array& fields, const std::string& numbers, const std::string& path, int bits,

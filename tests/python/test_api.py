@@ -75,18 +75,19 @@ def test_broadcasting_rows_and_scalars():
         alhazen.solve(S, L, radius=np.ones(49))
 
 
-def test_enclosure_bounds_are_outward_roundings_of_the_text():
+@pytest.mark.parametrize("nbits,scale", [(80, 1.0), (1, 1.0), (7, 1e-300), (200, 1e300), (64, 1e-160)])
+def test_enclosure_bounds_are_outward_roundings_of_the_text(nbits, scale):
     rng = np.random.default_rng(2)
-    S = rng.uniform(-5, 5, size=(40, 3))
-    L = rng.uniform(-5, 5, size=(40, 3))
-    r = alhazen.solve(S, L, bits=80, enclosure_text=True)
+    S = rng.uniform(-5, 5, size=(40, 3)) * scale
+    L = rng.uniform(-5, 5, size=(40, 3)) * scale
+    r = alhazen.solve(S, L, radius=scale, bits=nbits, enclosure_text=True)
     refl = r.status == 0
     assert refl.sum() > 5
     for i in np.nonzero(refl)[0]:
         for k in range(3):
             lo_t, hi_t = r.enclosure_text[i, k]
             lo, hi = exact_value(lo_t), exact_value(hi_t)
-            assert lo <= hi and hi - lo <= Fraction(1, 2 ** 80)
+            assert lo <= hi and hi - lo <= Fraction(1, 2 ** nbits)
             assert r.lo[i, k] == round_down(lo) and r.hi[i, k] == round_up(hi)
             assert r.lo[i, k] <= r.n[i, k] <= r.hi[i, k]
     assert all(x is None for x in r.enclosure_text[~refl].ravel())

@@ -282,8 +282,11 @@ bool CsvRecordParser::header(std::string_view line, std::string& error) {
 
 bool CsvRecordParser::parse(std::string_view line, DatasetRecord& out, std::string& error) const {
     std::vector<std::string> cells;
-    if (!split_csv_line(line, cells)) return error = "unterminated quote", false;
     const auto& names = dataset_csv_columns();
+    // No accepted header yet (a malformed one leaves col_ empty): no column
+    // can be found, and col_ must not be indexed.
+    if (col_.size() != names.size()) return error = "no valid CSV header before this row", false;
+    if (!split_csv_line(line, cells)) return error = "unterminated quote", false;
     auto cell = [&](const char* name) -> std::string {
         for (std::size_t j = 0; j < names.size(); ++j)
             if (names[j] == name) return col_[j] >= 0 && static_cast<std::size_t>(col_[j]) < cells.size() ? cells[col_[j]] : "";

@@ -37,11 +37,14 @@ std::string hex64(std::uint64_t v) {
 }
 
 bool uint_text(const std::string& t, std::uint64_t& out) {
-    if (t.empty() || t.size() > 19) return false;
+    // Every uint64 (up to 20 digits; the writer prints them exactly).
+    if (t.empty() || t.size() > 20) return false;
     std::uint64_t v = 0;
     for (char c : t) {
         if (c < '0' || c > '9') return false;
-        v = v * 10 + static_cast<std::uint64_t>(c - '0');
+        const auto d = static_cast<std::uint64_t>(c - '0');
+        if (v > (UINT64_MAX - d) / 10) return false;  // beyond 2^64 - 1
+        v = v * 10 + d;
     }
     out = v;
     return true;

@@ -29,13 +29,16 @@ struct Account {
 
 thread_local Account acct;
 
+// ALHAZEN_RECORD_MEMORY_MIB, read once at installation (0: not set).
+std::size_t env_memory_limit = 0;
+
 std::string mib(std::uint64_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
 
 // Counts n more bytes (n > 0) for the running budget, or throws.
 void charge(std::size_t n) {
     Account& a = acct;
     if (a.depth == 0) return;
-    const std::uint64_t mem = a.memory_limit ? a.memory_limit : record_memory_limit;
+    const std::uint64_t mem = a.memory_limit ? a.memory_limit : env_memory_limit ? env_memory_limit : record_memory_limit;
     const std::uint64_t work = a.work_limit ? a.work_limit : record_work_limit;
     if (static_cast<std::uint64_t>(std::max<std::int64_t>(a.live, 0)) + n > mem)
         throw ResourceLimitError("resource limit: the record needs more than " + mib(mem) +
@@ -77,6 +80,11 @@ void gmp_free(void* p, std::size_t n) {
 std::once_flag installed;
 
 void do_install() {
+    if (const char* e = std::getenv("ALHAZEN_RECORD_MEMORY_MIB")) {
+        char* end = nullptr;
+        const unsigned long v = std::strtoul(e, &end, 10);
+        if (end != e && *end == '\0' && v >= 1 && v <= (record_memory_limit >> 20)) env_memory_limit = std::size_t{v} << 20;
+    }
     // MPFR keeps a pool of mpz_t allocated with the functions current at the
     // time; free it first (mpfr_mp_memory_cleanup, as MPFR's manual asks).
     mpfr_mp_memory_cleanup();

@@ -43,7 +43,10 @@
 
 namespace alhazen::core {
 
-/// Bytes of GMP/MPFR memory one record may hold at once.
+/// Bytes of GMP/MPFR memory one record may hold at once.  The environment
+/// variable ALHAZEN_RECORD_MEMORY_MIB (an integer 1..512, read once when
+/// the allocation functions are installed, i.e. at program start) lowers
+/// it; other values are ignored.
 inline constexpr std::size_t record_memory_limit = std::size_t{512} << 20;
 /// Bytes of GMP/MPFR memory one record may allocate in total (work bound).
 inline constexpr std::uint64_t record_work_limit = std::uint64_t{8} << 30;

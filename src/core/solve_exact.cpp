@@ -160,6 +160,46 @@ bool selection_holds_on(RootBracket& b, const SelectionPolys& sp) {
     return false;
 }
 
+// Returns true when f has exactly one root in (lo, hi) (f(lo), f(hi) != 0):
+// Descartes' rule of signs gives one sign variation for
+// P(x) = (1+x)^n f((lo + hi x)/(1+x)), whose positive roots are f's roots in
+// (lo, hi) (the map x -> y is a bijection of (0, inf) onto (lo, hi)).
+bool one_root_in(const ZPoly& f, const mpq_class& lo, const mpq_class& hi) {
+    const QPoly num = {lo, hi}, onex = {mpq_class(1), mpq_class(1)};
+    const std::size_t n = f.size() - 1;
+    std::vector<QPoly> pw_num(n + 1), pw_one(n + 1);
+    pw_num[0] = pw_one[0] = QPoly{mpq_class(1)};
+    for (std::size_t i = 1; i <= n; ++i) {
+        pw_num[i] = mul(pw_num[i - 1], num);
+        pw_one[i] = mul(pw_one[i - 1], onex);
+    }
+    QPoly P;
+    for (std::size_t i = 0; i <= n; ++i) P = add(P, scale(mul(pw_num[i], pw_one[n - i]), mpq_class(f[i])));
+    int variations = 0, last = 0;
+    for (const mpq_class& c : P) {
+        const int sc = sgn(c);
+        if (sc == 0) continue;
+        if (last != 0 && sc != last) ++variations;
+        last = sc;
+    }
+    return variations == 1;
+}
+
+// Exact selection rule at the single root of f in b (one_root_in proved):
+// the rule of the CGAL path (den != 0, y >= 0, xnum den > 0, u den >= 0,
+// w den >= 0) decided by exact signs.  Used when the interval filter cannot
+// decide, e.g. near grazing, where N.L - 1 (u) nearly vanishes at y*.
+bool selection_exact(RootBracket& b, const SelectionPolys& sp, int& den_sign) {
+    const QPoly y_poly = {mpq_class(0), mpq_class(1)};
+    const int sd = sign_at_root(b, to_qpoly(sp.den));
+    if (sd == 0 || sign_at_root(b, y_poly) < 0) return false;
+    if (sign_at_root(b, to_qpoly(sp.xnum)) * sd <= 0) return false;
+    if (sign_at_root(b, to_qpoly(sp.u)) * sd < 0) return false;
+    if (sign_at_root(b, to_qpoly(sp.w)) * sd < 0) return false;
+    den_sign = sd;
+    return true;
+}
+
 // Fast path: approximate the roots of f in double, and certify the one that
 // passes the selection rule.  Proof that the bracket isolates y*: f changes
 // sign on [lo, hi], so f has a root there; every root of f in [lo, hi] is a
@@ -187,10 +227,23 @@ bool fast_select(const ZPoly& f, const SelectionPolys& sp, RootBracket& out) {
         for (double z : zs)
             if (z > 0) cands.emplace_back(z, sigma);
     }
+    std::vector<RootBracket> undecided;  // certified brackets the interval filter rejected
     for (const auto& c : cands) {
         RootBracket b;
         if (!certify_bracket(f, c.first, c.second, b)) continue;
         if (selection_holds_on(b, sp)) {
+            out = std::move(b);
+            return true;
+        }
+        undecided.push_back(std::move(b));
+    }
+    // The interval filter could not decide (a selection polynomial nearly
+    // vanishes at the root): where the bracket provably holds one root of f,
+    // apply the rule exactly; a root passing it is y* (Theorem 2, and the
+    // reflection point is unique).
+    for (RootBracket& b : undecided) {
+        int sd = 0;
+        if (one_root_in(f, b.lo, b.hi) && selection_exact(b, sp, sd)) {
             out = std::move(b);
             return true;
         }

@@ -17,8 +17,9 @@
 //    formula (both directed roundings must give the same double).  Records
 //    without a closed form are checked against the law of reflection at
 //    16384 bits (N on the sphere, and (S-N)/|S-N| + (L-N)/|L-N| parallel to
-//    N - C, to a few ulps of the rounded answer), and the double-range case
-//    also against CGAL's isolation (core::solve_exact_with(q, opt, false)).
+//    N - C, to a few ulps of the rounded answer), and the double-range and
+//    near-grazing cases also against CGAL's isolation
+//    (core::solve_exact_with(q, opt, false)).
 // 2. The budget: with a 1 MiB memory limit or a 2 MiB work limit (test
 //    hook), a heavy record throws ResourceLimitError (a std::runtime_error
 //    naming the limit), and the same thread then solves it correctly.
@@ -30,11 +31,11 @@
 // 4. The CLI under a 1 GiB address-space limit: a file of good records
 //    with the heavy ones among them is answered completely (exit 0, not a
 //    signal), every good answer equal to an unlimited run's.
-// 5. The CLI under tighter limits (160-400 MiB) with the heaviest record
-//    (242 MiB) between good ones: never a signal; the good answers are
-//    always written; the heavy one is answered or becomes an error record
-//    naming its line (std::bad_alloc caught per record, exit 1).
-// Tests 3-5 are skipped under ASan/TSan (RLIMIT_AS).
+// 5. The CLI with the per-record memory limit lowered to 1 MiB
+//    (ALHAZEN_RECORD_MEMORY_MIB): a record needing about 8 MiB between good
+//    ones becomes an error record naming its line and the limit; the good
+//    answers are written (exit 1, not a signal).
+// Tests 3 and 4 are skipped under ASan/TSan (RLIMIT_AS).
 #define BOOST_TEST_MODULE hardening_resources
 #include <boost/test/unit_test.hpp>
 
@@ -170,16 +171,32 @@ Rec near_grazing() {  // the segment passes 2^-4095 outside the tangent point (0
     return Rec{"near grazing", {X, 1, 0, -Y, mpq_class(pow2(4095) + 1, pow2(4095)), 0}};
 }
 
-// The heaviest found: S 2^-4095 off the sphere's tangent line y = 1, L
-// 2^4095 away on it (near grazing, S near): the fast isolation does not
-// certify it and CGAL's isolation needs about 242 MiB of GMP memory.
+// Near grazing, S near: S 2^-4095 off the sphere's tangent line y = 1, L
+// 2^4095 away on it.  N.L - 1 nearly vanishes at y*, so the interval filter
+// cannot decide the selection rule; before the exact rule on a proven
+// isolating bracket (solve_exact.cpp), CGAL's isolation took 242 MiB.
 Rec near_grazing_close() {
     const mpq_class e(pow2(4095) + 1, pow2(4095));
     return Rec{"near grazing, S close", {e, 1, 0, mpq_class(-odd_bits(4096, 81)), e, 0}};
 }
 
+// The horizontal line y = a'/b' passes 1/(b b') ~ 2^-8190 above the sphere
+// of radius a/b (Farey neighbours: a' b - a b' = 1, b and b' of 4096 bits):
+// S at x = 1 near the tangent point, L 2^4095 away, z offset 2^-4090.
+Rec near_grazing_farey() {
+    const mpz_class b = odd_bits(4096, 91), a = b - odd_bits(100, 92);
+    mpz_class inv;
+    mpz_invert(inv.get_mpz_t(), a.get_mpz_t(), b.get_mpz_t());
+    const mpz_class bp = b - inv;  // a bp = -1 (mod b)
+    const mpz_class ap = (1 + a * bp) / b;
+    const mpq_class R(a, b), Sy(ap, bp);
+    return Rec{"near grazing, gap 2^-8190",
+               {1, Sy, 0, mpq_class(-odd_bits(4096, 93), 3), Sy, mpq_class(1, pow2(4090)), 0, 0, 0, R}};
+}
+
 std::vector<Rec> heavy_records() {
-    return {sym_unit(), sym_full(), sym_tiny_radius(), sym_double(), unequal(false), unequal(true), mixed(), near_grazing()};
+    return {sym_unit(),      sym_full(), sym_tiny_radius(),   sym_double(),        unequal(false),
+            unequal(true),   mixed(),    near_grazing(),      near_grazing_close(), near_grazing_farey()};
 }
 
 // ---- independent checks --------------------------------------------------
@@ -272,10 +289,10 @@ double reflection_residual(const Rec& r, const Result& res) {
 }
 
 // The bound asserted per heavy record on the budget's deterministic
-// counters: generous multiples of the measured worst case (16 MiB live,
-// 0.2 GiB allocated; docs/numeric.md), far below the limits.
-constexpr std::size_t bound_live = std::size_t{64} << 20;
-constexpr std::uint64_t bound_total = std::uint64_t{2} << 30;
+// counters: generous multiples of the measured worst case (8 MiB live,
+// 23 MiB allocated; docs/numeric.md), far below the limits.
+constexpr std::size_t bound_live = std::size_t{32} << 20;
+constexpr std::uint64_t bound_total = std::uint64_t{512} << 20;
 
 }  // namespace
 
@@ -306,15 +323,15 @@ BOOST_AUTO_TEST_CASE(heaviest_records_within_the_bound_and_correct) {
     }
 }
 
-BOOST_AUTO_TEST_CASE(heaviest_cgal_fallback_record_within_the_limits) {
+BOOST_AUTO_TEST_CASE(near_grazing_close_within_the_bound_and_correct) {
     const Rec r = near_grazing_close();
     const Query q = query_of(r);
     Result res = solve_exact(q);  // throws ResourceLimitError if over the budget
     const core::ResourceUsage u = core::last_record_usage();
     BOOST_TEST_MESSAGE(r.name << ": peak " << (u.peak_live_bytes >> 20) << " MiB live, " << (u.total_bytes >> 20)
                               << " MiB allocated");
-    BOOST_TEST(u.peak_live_bytes <= core::record_memory_limit);
-    BOOST_TEST(u.total_bytes <= core::record_work_limit / 2);  // half the work limit: a margin of 2
+    BOOST_TEST(u.peak_live_bytes <= bound_live);
+    BOOST_TEST(u.total_bytes <= bound_total);
     BOOST_REQUIRE(res.classification.status == Status::reflects);
     const double resid = reflection_residual(r, res);
     BOOST_TEST(resid <= 1e-14, "law of reflection residual " << resid);
@@ -338,14 +355,24 @@ BOOST_AUTO_TEST_CASE(symmetric_records_round_to_the_closed_form) {
     BOOST_TEST(u.n[1] == std::sqrt(0.5));
 }
 
-BOOST_AUTO_TEST_CASE(double_range_agrees_with_cgal_isolation) {
-    const Query q = query_of(sym_double());
-    SolveOptions opt;
-    Result a = core::solve_exact_with(q, opt, true), b = core::solve_exact_with(q, opt, false);
-    for (int i = 0; i < 3; ++i) {
-        BOOST_TEST(a.n[i] == b.n[i]);
-        BOOST_TEST(a.enclosure[i].lo == b.enclosure[i].lo);
-        BOOST_TEST(a.enclosure[i].hi == b.enclosure[i].hi);
+// CGAL's isolation of every root with exact signs (the slow path, 242 MiB
+// for the near-grazing record) is an independent method: same answers as
+// the cluster shifts (1e308) and the exact rule on a proven bracket (near
+// grazing), enclosures included.
+BOOST_AUTO_TEST_CASE(fast_isolation_agrees_with_cgal_isolation) {
+    for (const Rec& r : {sym_double(), near_grazing_close()}) {
+        BOOST_TEST_CONTEXT(r.name) {
+            const Query q = query_of(r);
+            SolveOptions opt;
+            Result a = core::solve_exact_with(q, opt, true), b = core::solve_exact_with(q, opt, false);
+            BOOST_REQUIRE(a.classification.status == Status::reflects);
+            BOOST_REQUIRE(b.classification.status == Status::reflects);
+            for (int i = 0; i < 3; ++i) {
+                BOOST_TEST(std::memcmp(&a.n[i], &b.n[i], sizeof(double)) == 0);
+                BOOST_TEST(a.enclosure[i].lo == b.enclosure[i].lo);
+                BOOST_TEST(a.enclosure[i].hi == b.enclosure[i].hi);
+            }
+        }
     }
 }
 
@@ -517,48 +544,29 @@ std::vector<std::string> split_lines(const std::string& s) {
 
 }  // namespace
 
-// The heaviest record (about 242 MiB of GMP memory) between good records,
-// under address-space limits of 160, 240, 320 and 400 MiB: the tool never dies by a
-// signal; at every limit each good record's answer is written, equal to an
-// unlimited run's; the heavy record is either answered identically or an
-// error record naming its line (std::bad_alloc caught: "memory exhausted");
-// and at the lowest limits it is that error record (the path is exercised).
-BOOST_AUTO_TEST_CASE(cli_out_of_memory_record_becomes_an_error_record) {
-    if (sanitized_build()) {
-        BOOST_TEST_MESSAGE("skipped under a sanitizer (RLIMIT_AS)");
-        return;
-    }
-    alhazen_test::TempDir dir("resources_oom");
+// A record over its memory budget between good records, through the CLI:
+// with ALHAZEN_RECORD_MEMORY_MIB=1 (the per-record limit lowered to 1 MiB),
+// the record needing about 8 MiB becomes the error record "line 2: resource
+// limit: ... 1 MiB ...", every other record is answered exactly as in an
+// unlimited run, and the exit status is 1 (an error record), never a signal.
+BOOST_AUTO_TEST_CASE(cli_over_budget_record_becomes_an_error_record) {
+    alhazen_test::TempDir dir("resources_budget");
     BOOST_REQUIRE(!dir.path.empty());
     const std::string input = dir.file("in.txt");
-    alhazen_test::write_file(input, "2 0 0 0 2 0\n" + line_of(near_grazing_close()) + "\n3 1 0 -1 4 0.5\n" +
-                                        line_of(unequal(true)) + "\n");
-    const std::vector<std::string> argv = {ALHAZEN_CLI_PATH, "solve", "--threads", "1", input};
+    alhazen_test::write_file(input, "2 0 0 0 2 0\n" + line_of(unequal(true)) + "\n3 1 0 -1 4 0.5\n");
+    const std::vector<std::string> argv = {ALHAZEN_CLI_PATH, "solve", "--threads", "2", input};
     const alhazen_test::ProcessResult free_run = alhazen_test::run_process(argv, "", dir, 600);
     BOOST_REQUIRE_MESSAGE(free_run.exited && free_run.code == 0, alhazen_test::describe(free_run));
-    const std::vector<std::string> want = split_lines(free_run.out);
-    BOOST_REQUIRE(want.size() == 4u);
-    int error_runs = 0;
-    for (long mib = 160; mib <= 400; mib += 80) {
-        BOOST_TEST_CONTEXT("RLIMIT_AS " << mib << " MiB") {
-            const alhazen_test::ProcessResult r = alhazen_test::run_process(argv, "", dir, 600, mib);
-            BOOST_TEST(r.exited, "ended by " << alhazen_test::describe(r));
-            if (!r.exited) continue;
-            const std::vector<std::string> got = split_lines(r.out);
-            BOOST_REQUIRE(got.size() == 4u);
-            BOOST_TEST(got[0] == want[0]);
-            BOOST_TEST(got[2] == want[2]);
-            BOOST_TEST(got[3] == want[3]);
-            if (got[1] == want[1]) {
-                BOOST_TEST(r.code == 0);
-            } else {
-                ++error_runs;
-                BOOST_TEST(got[1].find("{\"line\":2,\"status\":\"error\"") == 0u, got[1]);
-                BOOST_TEST(got[1].find("line 2: ") != std::string::npos);
-                BOOST_TEST(r.code == 1);
-            }
-        }
-    }
-    BOOST_TEST_MESSAGE(error_runs << " of 4 limits made the heavy record an error record");
-    BOOST_TEST(error_runs >= 1, "no limit made the heavy record fail: the error path was not exercised");
+    ::setenv("ALHAZEN_RECORD_MEMORY_MIB", "1", 1);
+    const alhazen_test::ProcessResult r = alhazen_test::run_process(argv, "", dir, 600);
+    ::unsetenv("ALHAZEN_RECORD_MEMORY_MIB");
+    BOOST_TEST(r.exited, "ended by " << alhazen_test::describe(r));
+    BOOST_TEST(r.code == 1);
+    const std::vector<std::string> want = split_lines(free_run.out), got = split_lines(r.out);
+    BOOST_REQUIRE(want.size() == 3u);
+    BOOST_REQUIRE(got.size() == 3u);
+    BOOST_TEST(got[0] == want[0]);
+    BOOST_TEST(got[2] == want[2]);
+    BOOST_TEST(got[1].find("{\"line\":2,\"status\":\"error\"") == 0u, got[1]);
+    BOOST_TEST(got[1].find("line 2: resource limit: the record needs more than 1 MiB") != std::string::npos, got[1]);
 }

@@ -297,6 +297,12 @@ BOOST_AUTO_TEST_CASE(csv_header_first_line_is_skipped) {
     BOOST_TEST(rs[0].line == 4u);
     // A header alone is no record.
     BOOST_TEST(read_all_records("sx,sy,sz,lx,ly,lz\n").empty());
+    // Directly after a BOM, with CRLF line ends, and as the last line without a newline.
+    auto bom = read_all_records("\xEF\xBB\xBFsx,sy,sz,lx,ly,lz\r\n2 0 0 0 2 0\r\n");
+    BOOST_REQUIRE_EQUAL(bom.size(), 1u);
+    BOOST_TEST(bom[0].ok);
+    BOOST_TEST(bom[0].line == 2u);
+    BOOST_TEST(read_all_records("sx sy sz lx ly lz").empty());
 }
 
 BOOST_AUTO_TEST_CASE(csv_header_elsewhere_is_an_error_record) {

@@ -259,6 +259,8 @@ std::vector<std::string> Verifier::failure_reasons() const {
     }
     if (!m_read_error_.empty()) r.push_back("the answers could not be read to the end: " + m_read_error_);
     if (records == 0) r.push_back("no dataset record with a certified answer was checked");
+    if (records > 0 && missing == records && opt_.allow_missing)
+        r.push_back("no record has an answer: nothing was checked (--allow-missing accepts some missing answers, not all)");
     if (missing && !opt_.allow_missing)
         r.push_back(plural(missing, "record has", "records have") + " no answer (missing; --allow-missing accepts that)");
     if (m_extra_)

@@ -25,7 +25,8 @@
 //  - the worst cases: the `worst` records with the largest errors, and the
 //    first `worst` misclassified ones, kept as reproducible records.
 // Verdict (failure_reasons(); PASS when there is none): FAIL when a record
-// has no answer (unless allow_missing), when answers are extra, duplicated,
+// has no answer (unless allow_missing; even then when no record has one),
+// when answers are extra, duplicated,
 // out of order, mixed or unparsable (set_match), when the caller reports a
 // failure (set_program: the --run program's exit status, signal, timeout),
 // when no record was checked, when more than max_misclassified answers are

@@ -330,6 +330,9 @@ BOOST_AUTO_TEST_CASE(closes_stdin_early_and_answers_nothing) {
     // Never reads at all, exits 0 at once.
     r = verify({"--run", "true", "--quiet"});
     expect_fail(r, std::to_string(total) + " records have no answer (missing");
+    // --allow-missing accepts some missing answers, never all: nothing checked is no PASS.
+    r = verify({"--run", "true", "--quiet", "--allow-missing"});
+    expect_fail(r, "no record has an answer: nothing was checked");
 }
 
 BOOST_AUTO_TEST_CASE(nonexistent_program_and_false) {

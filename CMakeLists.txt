@@ -65,7 +65,8 @@ foreach(comp IN LISTS ALHAZEN_COMPONENTS)
   target_include_directories(alhazen_${comp}
     PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(alhazen_${comp} PRIVATE $<BUILD_INTERFACE:alhazen_options> CGAL::CGAL PkgConfig::MPFR PkgConfig::GMP Threads::Threads)
+  # CGAL (header-only) only inside the build: the installed archives need GMP and MPFR alone.
+  target_link_libraries(alhazen_${comp} PRIVATE $<BUILD_INTERFACE:alhazen_options> $<BUILD_INTERFACE:CGAL::CGAL> PkgConfig::MPFR PkgConfig::GMP Threads::Threads)
   if(_prev)
     target_link_libraries(alhazen_${comp} PUBLIC ${_prev})
   endif()
@@ -78,6 +79,13 @@ add_library(alhazen INTERFACE)
 target_link_libraries(alhazen INTERFACE ${ALHAZEN_COMPONENT_TARGETS})
 target_include_directories(alhazen INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(alhazen INTERFACE cxx_std_17)
+
+# The shared library (-DBUILD_SHARED_LIBS=ON; cmake/shared.cmake): libalhazen.so
+# made of the component archives, exporting only the public API.
+if(BUILD_SHARED_LIBS)
+  include(cmake/shared.cmake)
+endif()
 add_library(alhazen::alhazen ALIAS alhazen)
 
 # --- Command-line tool ----------------------------------------------------------
@@ -151,17 +159,9 @@ if(NOT ALHAZEN_PYTHON STREQUAL "OFF")
   endif()
 endif()
 
-# --- Install and export ----------------------------------------------------------
-install(TARGETS alhazen alhazen_options ${ALHAZEN_COMPONENT_TARGETS} EXPORT alhazenTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/alhazen DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT alhazenTargets NAMESPACE alhazen:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/alhazen)
-include(CMakePackageConfigHelpers)
-configure_package_config_file(cmake/alhazenConfig.cmake.in ${PROJECT_BINARY_DIR}/alhazenConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/alhazen)
-write_basic_package_version_file(${PROJECT_BINARY_DIR}/alhazenConfigVersion.cmake COMPATIBILITY SameMajorVersion)
-install(FILES ${PROJECT_BINARY_DIR}/alhazenConfig.cmake ${PROJECT_BINARY_DIR}/alhazenConfigVersion.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/alhazen)
+# --- Install and export (cmake/install.cmake): headers, the library, the
+# CMake package (alhazen::alhazen; needs GMP and MPFR only) and alhazen.pc.
+include(cmake/install.cmake)
 
 # --- Tests -----------------------------------------------------------------------
 if(ALHAZEN_BUILD_TESTS)

@@ -11,7 +11,7 @@ set_target_properties(alhazen_python PROPERTIES OUTPUT_NAME _core
 target_include_directories(alhazen_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(alhazen_python PRIVATE alhazen alhazen_options PkgConfig::MPFR PkgConfig::GMP Threads::Threads)
 
-set(ALHAZEN_PY_FILES __init__.py dask.py __init__.pyi py.typed)
+set(ALHAZEN_PY_FILES __init__.py dask.py __init__.pyi dask.pyi py.typed)
 set(_outs)
 foreach(f IN LISTS ALHAZEN_PY_FILES)
   add_custom_command(OUTPUT ${ALHAZEN_PY_DIR}/${f}
@@ -22,14 +22,10 @@ endforeach()
 add_custom_target(alhazen_python_files ALL DEPENDS ${_outs})
 add_dependencies(alhazen_python alhazen_python_files)
 
-if(NOT DEFINED ALHAZEN_PYTHON_INSTALL_DIR)
-  # Relative to the prefix, e.g. lib/python3/dist-packages (Debian) or
-  # lib/python3.11/site-packages.
-  execute_process(COMMAND ${Python_EXECUTABLE} -c
-    "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': '', 'base': ''}).lstrip('/'))"
-    OUTPUT_VARIABLE _pyplat OUTPUT_STRIP_TRAILING_WHITESPACE)
-  set(ALHAZEN_PYTHON_INSTALL_DIR ${_pyplat} CACHE STRING "Where cmake --install puts the alhazen package (relative to the prefix)")
-endif()
+# Relative to the prefix: lib/pythonX.Y/site-packages (the standard prefix
+# scheme; with a non-system prefix put it on PYTHONPATH).
+set(ALHAZEN_PYTHON_INSTALL_DIR lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages
+  CACHE STRING "Where cmake --install puts the alhazen package (relative to the prefix)")
 install(TARGETS alhazen_python LIBRARY DESTINATION ${ALHAZEN_PYTHON_INSTALL_DIR}/alhazen)
 foreach(f IN LISTS ALHAZEN_PY_FILES)
   install(FILES alhazen/${f} DESTINATION ${ALHAZEN_PYTHON_INSTALL_DIR}/alhazen)

@@ -38,6 +38,20 @@ if grep -rqiE 'CGAL::|Boost::|alhazen_options|find_dependency\(CGAL' "$tmp/stati
     echo "FAIL: the installed CMake package refers to CGAL, Boost or alhazen_options" >&2; exit 1
 fi
 consumers "$tmp/static" static
+# The installed Python package (when the build has it) imports and answers from the prefix alone.
+py="$(sed -n 's/^Python_EXECUTABLE:[A-Z]*=//p' "$build/CMakeCache.txt")"
+site="$(ls -d "$tmp/static"/lib/python*/site-packages 2>/dev/null | head -1 || true)"
+if [[ -n "$site" && -d "$site/alhazen" ]]; then
+    echo "== installed Python package: $site/alhazen"
+    (cd "$tmp" && PYTHONPATH="$site" "$py" -c "
+import alhazen, numpy as np
+assert alhazen.__file__.startswith('$site'), alhazen.__file__
+r = alhazen.solve((3.0, 0.0, 4.0), (-3.0, 0.0, 4.0))
+assert r.status.tolist() == [0] and r.n.tolist() == [[0.0, 0.0, 1.0]] and bool(r.exact[0])
+print('python: alhazen', alhazen.version(), 'from the prefix: OK')")
+elif grep -q '^ALHAZEN_PYTHON:STRING=ON' "$build/CMakeCache.txt"; then
+    echo "FAIL: the build has the Python module but cmake --install did not install it" >&2; exit 1
+fi
 
 if [[ "$shared" == "--shared" ]]; then
     launcher=()

@@ -197,3 +197,21 @@ def test_generate_arguments_rejected():
         alhazen.generate(count=0)
     with pytest.raises(ValueError, match="path"):
         alhazen.generate(count=1, path="fast")
+
+
+def test_stub_declares_every_public_name():
+    import ast
+    import os
+    pkg = os.path.dirname(alhazen.__file__)
+    for mod, stub in ((alhazen, "__init__.pyi"), (None, "dask.pyi")):
+        tree = ast.parse(open(os.path.join(pkg, stub)).read())
+        names = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+        names |= {t.id for n in tree.body if isinstance(n, ast.AnnAssign) for t in [n.target]}
+        if mod is not None:
+            assert set(mod.__all__) <= names, set(mod.__all__) - names
+        else:
+            assert {"solve", "generate_to_files", "concatenate_files", "RESULT_DTYPE"} <= names
+    assert os.path.exists(os.path.join(pkg, "py.typed"))
+    for f in (alhazen.solve, alhazen.classify, alhazen.generate, alhazen.generate_file, alhazen.verify,
+              alhazen.flag_names, alhazen.SolveResult):
+        assert f.__doc__ and len(f.__doc__) > 40

@@ -16,11 +16,11 @@ import pytest
 BUILD = os.environ.get("ALHAZEN_BUILD_DIR")
 if not BUILD:
     raise RuntimeError("ALHAZEN_BUILD_DIR is not set: run the Python tests through ctest (README)")
-PYDIR = os.path.join(BUILD, "python")
+PYDIR = os.path.abspath(os.path.join(BUILD, "python"))
 sys.path.insert(0, PYDIR)
 # Worker processes (dask.distributed) import the package too.
 os.environ["PYTHONPATH"] = PYDIR + (os.pathsep + os.environ["PYTHONPATH"] if os.environ.get("PYTHONPATH") else "")
-CLI = os.environ.get("ALHAZEN_CLI") or os.path.join(BUILD, "alhazen")
+CLI = os.path.abspath(os.environ.get("ALHAZEN_CLI") or os.path.join(BUILD, "alhazen"))
 if not os.access(CLI, os.X_OK):
     raise RuntimeError(f"the alhazen CLI is not at {CLI}")
 

@@ -215,3 +215,16 @@ def test_stub_declares_every_public_name():
     for f in (alhazen.solve, alhazen.classify, alhazen.generate, alhazen.generate_file, alhazen.verify,
               alhazen.flag_names, alhazen.SolveResult):
         assert f.__doc__ and len(f.__doc__) > 40
+
+
+def test_generate_as_pandas_dataframe():
+    # pandas is a test dependency (python3-pandas in scripts/install-deps.sh), optional for users
+    g = alhazen.generate(families="pole,invalid", count=5, seed=2)
+    df = alhazen.generate(families="pole,invalid", count=5, seed=2, frame=True)
+    assert len(df) == 10
+    assert list(df["family"].astype(str)) == ["pole"] * 5 + ["invalid"] * 5
+    assert df["index"].tolist() == list(range(10))
+    assert np.array_equal(df[["n_x", "n_y", "n_z"]].to_numpy(), g["n"], equal_nan=True)
+    assert np.array_equal(df[["S_x", "S_y", "S_z"]].to_numpy(), g["S"])
+    assert df["status"].tolist() == g["status"].tolist() and df["radius"].tolist() == g["radius"].tolist()
+    assert (df["status"][5:] == alhazen.INVALID).all()

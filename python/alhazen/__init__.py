@@ -156,7 +156,7 @@ def _prepare(S, L, center, radius):
         if kind in "USO":
             text = True
         elif kind in "iu":
-            if a.size and int(_np.max(_np.abs(a.astype(object)))) > _MAX_EXACT_INT:
+            if a.size and (int(a.min()) < -_MAX_EXACT_INT or int(a.max()) > _MAX_EXACT_INT):
                 text = True
         elif kind == "b" or kind not in "f":
             raise TypeError(f"{k} must hold real numbers (float or int) or number text, not dtype {a.dtype}")

@@ -117,8 +117,12 @@ endforeach()
 # ALHAZEN_PYTHON: ON builds the `alhazen` package and fails loudly when
 # pybind11 or Python's development files are missing; OFF skips it; the
 # default (AUTO) builds it when both are found and says so either way.
+# A sanitizer build skips it under AUTO (an instrumented extension cannot be
+# loaded by an uninstrumented python3).
 set(ALHAZEN_PYTHON AUTO CACHE STRING "Build the Python module: ON, OFF or AUTO (when pybind11 and Python are found)")
-if(NOT ALHAZEN_PYTHON STREQUAL "OFF")
+if(ALHAZEN_PYTHON STREQUAL "AUTO" AND ALHAZEN_SANITIZE)
+  message(STATUS "alhazen: NOT building the Python module in a sanitizer build (ALHAZEN_SANITIZE=${ALHAZEN_SANITIZE}; -DALHAZEN_PYTHON=ON forces it)")
+elseif(NOT ALHAZEN_PYTHON STREQUAL "OFF")
   # The interpreter: the first of python3 on PATH and Debian's /usr/bin/python3
   # that imports numpy (the Python packages come from Debian), unless
   # -DPython_EXECUTABLE=... says otherwise.

@@ -128,7 +128,14 @@ class ClassifyResult:
 
 
 def _rows(a, name, vec):
+    src = a
     a = _np.asarray(a)
+    if a.dtype.kind == "U" and not isinstance(src, _np.ndarray):
+        # a list mixing str and numbers: NumPy would turn the floats into their
+        # repr text ("0.1", read as 1/10); keep each float's exact value instead
+        obj = _np.array(src, dtype=object)
+        if any(not isinstance(v, str) for v in obj.ravel()):
+            a = obj
     if vec:
         if a.ndim == 1 and a.shape[0] == 3:
             return a[None, :]

@@ -122,6 +122,10 @@ def test_text_input_exact_and_double_modes():
     # 1/3 in double mode is the double nearest to 1/3
     dbl2 = alhazen.solve(S, L, numbers="double")
     assert np.array_equal(dbl2.n, fl.n)
+    # a list mixing text and floats keeps each float's exact value (not its repr text)
+    lm = alhazen.solve(["0.1", 0.0, 3.0], [1 / 3, "-2", 2.0], numbers="exact", enclosure_text=True)
+    lx = alhazen.solve(["1/10", "0", "3"], [(1 / 3).hex(), "-2", "2"], enclosure_text=True)
+    assert lm.enclosure_text.tolist() == lx.enclosure_text.tolist()
     # mixing text and floats
     mix = alhazen.solve(np.array(["0.1", "0", "3"]), np.array([1 / 3, -2.0, 2.0]), numbers="double")
     assert np.array_equal(mix.n, fl.n)

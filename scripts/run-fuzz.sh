@@ -34,14 +34,14 @@ for src in tests/fuzz/fuzz_*.cpp; do
     -artifact_prefix="build/fuzz/artifacts/$t-" "$work" "tests/fuzz/corpus/$t" >"$log" 2>&1
   rc=$?
   set -e
-  execs=$(grep -m1 '^stat::number_of_executed_units:' "$log" | awk '{print $2}')
-  rate=$(grep -m1 '^stat::average_exec_per_sec:' "$log" | awk '{print $2}')
+  execs=$(grep -a -m1 '^stat::number_of_executed_units:' "$log" | awk '{print $2}')
+  rate=$(grep -a -m1 '^stat::average_exec_per_sec:' "$log" | awk '{print $2}')
   line="$t: ${execs:-?} executions, ${rate:-?} exec/s, exit $rc"
   echo "$line"
   summary+="$line"$'\n'
   if ((rc != 0)); then
     status=1
-    grep -E 'ERROR|oracle failed|SUMMARY|Test unit written' "$log" | head -20 || true
+    grep -a -E 'ERROR|oracle failed|SUMMARY|Test unit written' "$log" | head -20 || true
   fi
 done
 echo "run-fuzz summary:"

@@ -587,19 +587,22 @@ PYBIND11_MODULE(_core, m) {
     m.doc() = "alhazen C++ core (use the `alhazen` package, not this module)";
     m.def("version", []() { return std::string(alhazen::version()); }, "Returns the library version.");
     m.def("solve_double", &solve_double, py::arg("S"), py::arg("L"), py::arg("center"), py::arg("radius"),
-          py::arg("path"), py::arg("bits"), py::arg("threads"), py::arg("want_text"));
+          py::arg("path"), py::arg("bits"), py::arg("threads"), py::arg("want_text"),
+          "Solves contiguous (n,3) S, L, center and (n,) radius float64 arrays (see alhazen.solve).");
     m.def("solve_text", &solve_text, py::arg("fields"), py::arg("numbers"), py::arg("path"), py::arg("bits"),
-          py::arg("threads"), py::arg("want_text"));
+          py::arg("threads"), py::arg("want_text"),
+          "Solves an (n,10) bytes array of exact number texts read in mode numbers (see alhazen.solve).");
     m.def("classify_double", [](const F64In& s, const F64In& l, const F64In& c, const F64In& r, unsigned threads) {
         return classify_queries(double_queries(s, l, c, r), threads);
-    });
+    }, "Classifies float64 queries (see alhazen.classify).");
     m.def("classify_text", [](const py::array& fields, const std::string& numbers, unsigned threads) {
         return classify_queries(text_queries(fields, parse_mode(numbers)), threads);
-    });
-    m.def("time_solve_batch", &time_solve_batch);
-    m.def("generate_arrays", &generate_arrays);
-    m.def("generate_file", &generate_file);
-    m.def("verify_arrays", &verify_arrays);
+    }, "Classifies text queries (see alhazen.classify).");
+    m.def("time_solve_batch", &time_solve_batch,
+          "Returns the wall seconds of solve_batch alone on these float64 queries (bench/python_vs_cpp.py).");
+    m.def("generate_arrays", &generate_arrays, "Returns a dataset shard as arrays (see alhazen.generate).");
+    m.def("generate_file", &generate_file, "Writes a dataset shard to a file (see alhazen.generate_file).");
+    m.def("verify_arrays", &verify_arrays, "Returns the JSON report text of verifying answers (see alhazen.verify).");
     py::list fams;
     for (datasets::Family f : datasets::all_families()) fams.append(py::str(datasets::family_name(f)));
     m.attr("FAMILIES") = py::tuple(fams);

@@ -79,6 +79,33 @@ void gmp_free(void* p, std::size_t n) {
 
 std::once_flag installed;
 
+}  // namespace
+
+}  // namespace alhazen::core
+
+// GMP's default functions (exported by libgmp; weak: null if a GMP build
+// does not export them, then the check below is skipped).
+extern "C" {
+__attribute__((weak)) void* __gmp_default_allocate(std::size_t);
+__attribute__((weak)) void* __gmp_default_reallocate(void*, std::size_t, std::size_t);
+__attribute__((weak)) void __gmp_default_free(void*, std::size_t);
+}
+
+namespace alhazen::core {
+
+namespace {
+
+// True when the current GMP functions are GMP's defaults (or that cannot be
+// told): an application's own functions are never replaced.
+bool defaults_installed() {
+    void* (*a)(std::size_t) = nullptr;
+    void* (*r)(void*, std::size_t, std::size_t) = nullptr;
+    void (*f)(void*, std::size_t) = nullptr;
+    mp_get_memory_functions(&a, &r, &f);
+    if (!__gmp_default_allocate || !__gmp_default_reallocate || !__gmp_default_free) return true;
+    return a == __gmp_default_allocate && r == __gmp_default_reallocate && f == __gmp_default_free;
+}
+
 void do_install() {
     if (const char* e = std::getenv("ALHAZEN_RECORD_MEMORY_MIB")) {
         char* end = nullptr;
@@ -87,6 +114,7 @@ void do_install() {
     }
     // MPFR keeps a pool of mpz_t allocated with the functions current at the
     // time; free it first (mpfr_mp_memory_cleanup, as MPFR's manual asks).
+    if (!defaults_installed()) return;  // the application's own functions stay (no budget then)
     mpfr_mp_memory_cleanup();
     mp_set_memory_functions(gmp_alloc, gmp_realloc, gmp_free);
 }

@@ -12,9 +12,12 @@
 // functions call malloc/realloc/free, so blocks allocated before they were
 // installed (or by a program's own GMP objects) are freed correctly.
 // Caveat: an application that uses GMP itself shares these functions (GMP
-// has one set per process); one that installs its own after the library's
-// loses the bad_alloc behaviour (the library then aborts on exhausted memory
-// as GMP does by default).  GMP documents no recovery from an allocation
+// has one set per process).  The library installs them only over GMP's
+// defaults: if the application installed its own first (e.g. an extension
+// module's host library), they are kept and the library has neither the
+// budget nor the bad_alloc behaviour; one that installs its own later
+// replaces the library's the same way (blocks stay compatible only if its
+// functions use malloc).  GMP documents no recovery from an allocation
 // failure: the exception unwinds through GMP's C frames (Debian builds them
 // with unwind tables; tests/hardening/test_resources.cpp checks it), GMP's
 // temporary blocks of the failed operation are not freed (a bounded leak, at

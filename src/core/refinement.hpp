@@ -22,9 +22,8 @@
 // iff f(k/lc(f)) = 0 (decided exactly).  A modular filter (f has no root
 // modulo a small prime not dividing lc(f) => no rational root) usually
 // decides first without refining.
-// Fast isolation of one root (used by solve_exact before CGAL): Aberth's
-// iteration in double on a 2^sigma-scaled copy of f gives approximations;
-// certify_bracket turns one into a bracket with an exact sign change.
+// Approximating roots in double: root_approx.hpp; certified isolation from
+// those approximations: isolation_fast.hpp.
 // Internal header: GMP/MPFR types allowed.
 #pragma once
 
@@ -65,52 +64,7 @@ void enclose_root(Ival& y, const RootBracket& b);
 /// Returns true and sets v when y* is rational (decided exactly).
 bool rational_root(RootBracket& b, mpq_class& v);
 
-/// A polynomial h(2^sigma z) with coefficients rounded to doubles and scaled
-/// by a common power of two (no overflow for any input size): for fast
-/// approximate evaluation only (never for a decision).
-struct ScaledPoly {
-    std::vector<double> g;
-    ScaledPoly(const ZPoly& h, long sigma);
-    double operator()(double z) const;
-    double derivative(double z) const;
-};
-
-/// Returns the exponent sigma that balances f's roots around magnitude 1
-/// (y = 2^sigma z): sigma ~ log2 |f_0 / f_n|^(1/n).
-long balancing_exponent(const ZPoly& f);
-
-/// Returns the scales sigma at which f's roots lie (|y| ~ 2^sigma), one per
-/// edge of f's Newton polygon (upper hull of (i, log2 |f_i|)), merged when
-/// close: a single double-precision copy of f cannot hold roots of widely
-/// different magnitudes, so each scale gets its own.
-std::vector<long> root_scales(const ZPoly& f);
-
-/// Approximates the real roots z of f(2^sigma z) in double (Aberth's
-/// simultaneous iteration on the scaled polynomial, then Newton polishing);
-/// returns approximations of the roots that look real, most real first.
-/// An approximation only: callers certify it (certify_bracket).
-std::vector<double> approximate_real_roots(const ZPoly& f, long sigma);
-
-/// Tries to build a certified bracket around y ~ z 2^sigma: dyadic
-/// endpoints (z -+ delta) 2^sigma with exact signs of f of opposite signs.
-/// Returns false when the signs do not certify it (no bracket is made).
-/// The caller must still prove that f has only one root in it (e.g. by the
-/// selection rule and uniqueness, solve_exact.cpp) before using it.
-bool certify_bracket(const ZPoly& f, double z, long sigma, RootBracket& out);
-
-/// Resolves a cluster of close roots near y ~ z 2^sigma, where double
-/// evaluation of f cannot separate them: f is shifted exactly to the
-/// dyadic centre c (G(s) = 2^(kn) f((m + s)/2^k), c = m/2^k, integer Taylor
-/// shift), G's roots nearest to c (its smallest root scale) are
-/// approximated in double (now accurate relative to their distance from c)
-/// and certified as for certify_bracket or by the sign change between the
-/// midpoints to their neighbours; a group of still-coincident
-/// approximations is shifted to again (one chain of shifts per cluster, at
-/// most `depth` deep and 4096 shifts per call; each gains about 26 bits, so
-/// roots 2^-8000 apart relative to their size need about 300).  Returns the
-/// certified sign-change brackets (in y), possibly none.
-std::vector<RootBracket> cluster_brackets(const ZPoly& f, double z, long sigma);
-/// As above, shifting again (up to `depth` times) where a cluster persists.
-std::vector<RootBracket> cluster_brackets(const ZPoly& f, double z, long sigma, int depth);
+/// Returns m 2^e exactly (a dyadic rational).
+mpq_class dyadic_q(const mpz_class& m, long e);
 
 }  // namespace alhazen::core

@@ -6,7 +6,7 @@
 //     and a repeated solution root, the classification already gives x, y
 //     exactly in Q(sqrt d).
 //  2. Otherwise y* is a simple root of r.  Fast certified isolation first
-//     (fast_select): r's roots are approximated in double (Aberth, one
+//     (fast_select, isolation_fast.cpp): r's roots are approximated in double (Aberth, one
 //     scaled copy per Newton-polygon scale; clusters of close roots are
 //     separated by exact integer Taylor shifts), a candidate's bracket is
 //     certified by an exact sign change of r at dyadic endpoints, and the
@@ -26,6 +26,7 @@
 //     enclosed both as xnum/den and by the quadratic formula from p = 0
 //     (branch decided by an exact sign), intersected: the second stays
 //     well-conditioned near the pole, where xnum and den both vanish.
+//  5. On request, the algebraic description as text (algebraic_text.cpp).
 // Degenerate cases handled here: parallel (Q(sqrt K)), S on the sphere,
 // grazing (rational T), pole (Q(sqrt D)), repeated solution root (Q(sqrt
 // Delta)), rational simple roots, coordinates that are exactly 0 or exactly
@@ -37,7 +38,9 @@
 #include "alhazen/alhazen.hpp"
 #include "core/exact_solver.hpp"
 #include "core/interval.hpp"
+#include "core/algebraic_text.hpp"
 #include "core/isolation.hpp"
+#include "core/isolation_fast.hpp"
 #include "core/resources.hpp"
 #include "core/rounding.hpp"
 
@@ -107,159 +110,6 @@ private:
     int i_;
 };
 
-// Integer selection polynomials (R^2 xnum, R^2 den, R^2 u, R^4 w with the
-// D-scaled invariants: same signs and the same ratio x = xnum/den).
-struct SelectionPolys {
-    ZPoly xnum, den, u, w;
-    explicit SelectionPolys(const Invariants& v) {
-        const mpz_class &A = v.Az, &B = v.Bz, &K = v.Kz, &R2 = v.R2z;
-        xnum = {R2, R2, -2 * K};
-        den = {R2, 2 * B};
-        u = {B - R2, K - B};
-        w = {R2 * (A - R2), R2 * (A - B), -2 * (A * K - B * B)};
-        for (ZPoly* p : {&xnum, &den, &u, &w})
-            while (!p->empty() && sgn(p->back()) == 0) p->pop_back();
-    }
-};
-
-// Returns true when the selection rule holds strictly on the whole bracket
-// (interval evaluation): y > 0, xnum den > 0, u den > 0, w den > 0.  The
-// bracket must have a sign change of f; it is refined (which keeps a sign
-// change) and the evaluation repeated at higher precision a few times
-// before giving up.
-bool selection_holds_on(RootBracket& b, const SelectionPolys& sp) {
-    for (int attempt = 0; attempt < 3; ++attempt) {
-        if (attempt > 0) {
-            if (b.exact) return false;  // exact rational roots are left to the exact path
-            refine(b, std::max(64L, width_log2(b) + 64));
-        }
-        if (sgn(b.lo) <= 0 && sgn(b.hi) <= 0) return false;
-        if (sgn(b.lo) <= 0) continue;
-        // Relative width of the bracket in bits (a cluster's roots differ in
-        // their selection signs only at that scale), at least 64 << attempt.
-        const long rel = width_log2(b) + static_cast<long>(mpz_sizeinbase(b.hi.get_num_mpz_t(), 2)) -
-                         static_cast<long>(mpz_sizeinbase(b.hi.get_den_mpz_t(), 2));
-        const mpfr_prec_t prec = static_cast<mpfr_prec_t>(std::max(64L << attempt, std::min(rel + 64, 1L << 24)));
-        Ival y(prec), t(prec);
-        iv_set(y, b.lo, b.hi);
-        iv_eval(t, sp.den, y);
-        const int sd = iv_sign(t);
-        if (sd != 1 && sd != -1) continue;
-        bool undecided = false, fails = false;
-        for (const ZPoly* p : {&sp.xnum, &sp.u, &sp.w}) {
-            iv_eval(t, *p, y);
-            const int s = iv_sign(t);
-            if (s != 1 && s != -1)
-                undecided = true;
-            else if (s != sd)
-                fails = true;
-        }
-        if (fails) return false;
-        if (!undecided) return true;
-    }
-    return false;
-}
-
-// Returns true when f has exactly one root in (lo, hi) (f(lo), f(hi) != 0):
-// Descartes' rule of signs gives one sign variation for
-// P(x) = (1+x)^n f((lo + hi x)/(1+x)), whose positive roots are f's roots in
-// (lo, hi) (the map x -> y is a bijection of (0, inf) onto (lo, hi)).
-bool one_root_in(const ZPoly& f, const mpq_class& lo, const mpq_class& hi) {
-    const QPoly num = {lo, hi}, onex = {mpq_class(1), mpq_class(1)};
-    const std::size_t n = f.size() - 1;
-    std::vector<QPoly> pw_num(n + 1), pw_one(n + 1);
-    pw_num[0] = pw_one[0] = QPoly{mpq_class(1)};
-    for (std::size_t i = 1; i <= n; ++i) {
-        pw_num[i] = mul(pw_num[i - 1], num);
-        pw_one[i] = mul(pw_one[i - 1], onex);
-    }
-    QPoly P;
-    for (std::size_t i = 0; i <= n; ++i) P = add(P, scale(mul(pw_num[i], pw_one[n - i]), mpq_class(f[i])));
-    int variations = 0, last = 0;
-    for (const mpq_class& c : P) {
-        const int sc = sgn(c);
-        if (sc == 0) continue;
-        if (last != 0 && sc != last) ++variations;
-        last = sc;
-    }
-    return variations == 1;
-}
-
-// Exact selection rule at the single root of f in b (one_root_in proved):
-// the rule of the CGAL path (den != 0, y >= 0, xnum den > 0, u den >= 0,
-// w den >= 0) decided by exact signs.  Used when the interval filter cannot
-// decide, e.g. near grazing, where N.L - 1 (u) nearly vanishes at y*.
-bool selection_exact(RootBracket& b, const SelectionPolys& sp, int& den_sign) {
-    const QPoly y_poly = {mpq_class(0), mpq_class(1)};
-    const int sd = sign_at_root(b, to_qpoly(sp.den));
-    if (sd == 0 || sign_at_root(b, y_poly) < 0) return false;
-    if (sign_at_root(b, to_qpoly(sp.xnum)) * sd <= 0) return false;
-    if (sign_at_root(b, to_qpoly(sp.u)) * sd < 0) return false;
-    if (sign_at_root(b, to_qpoly(sp.w)) * sd < 0) return false;
-    den_sign = sd;
-    return true;
-}
-
-// Fast path: approximate the roots of f in double, and certify the one that
-// passes the selection rule.  Proof that the bracket isolates y*: f changes
-// sign on [lo, hi], so f has a root there; every root of f in [lo, hi] is a
-// root of r with den != 0 at which the selection rule holds strictly (the
-// interval signs), hence a reflection point (Theorem 2) with its (x, y);
-// the reflection point is unique (Theorem 1) and determines (x, y) (S, L
-// independent), so exactly one root of f lies in [lo, hi], and it is y*.
-// Clusters of close roots (near-degenerate input) that double evaluation
-// cannot separate are resolved by an exact shift to the cluster's centre
-// (cluster_brackets).
-bool fast_select(const ZPoly& f, const SelectionPolys& sp, RootBracket& out) {
-    // Candidates (z, sigma) with y ~ z 2^sigma, from every root scale.
-    std::vector<std::pair<double, long>> cands;
-    std::vector<long> scales = root_scales(f);
-    if (scales.empty()) scales.push_back(balancing_exponent(f));
-    for (long sigma : scales) {
-        ScaledPoly den(sp.den, sigma), xn(sp.xnum, sigma), u(sp.u, sigma), w(sp.w, sigma);
-        std::vector<double> zs = approximate_real_roots(f, sigma);
-        // Candidates that pass the rule in double first (an ordering only).
-        auto ok = [&](double z) {
-            double d = den(z);
-            return z > 0 && xn(z) * d > 0 && u(z) * d > 0 && w(z) * d > 0;
-        };
-        std::stable_sort(zs.begin(), zs.end(), [&](double a, double b) { return ok(a) && !ok(b); });
-        for (double z : zs)
-            if (z > 0) cands.emplace_back(z, sigma);
-    }
-    std::vector<RootBracket> undecided;  // certified brackets the interval filter rejected
-    for (const auto& c : cands) {
-        RootBracket b;
-        if (!certify_bracket(f, c.first, c.second, b)) continue;
-        if (selection_holds_on(b, sp)) {
-            out = std::move(b);
-            return true;
-        }
-        undecided.push_back(std::move(b));
-    }
-    // The interval filter could not decide (a selection polynomial nearly
-    // vanishes at the root): where the bracket provably holds one root of f,
-    // apply the rule exactly; a root passing it is y* (Theorem 2, and the
-    // reflection point is unique).
-    for (RootBracket& b : undecided) {
-        int sd = 0;
-        if (one_root_in(f, b.lo, b.hi) && selection_exact(b, sp, sd)) {
-            out = std::move(b);
-            return true;
-        }
-    }
-    for (const auto& c : cands) {
-        for (RootBracket& b : cluster_brackets(f, c.first, c.second)) {
-            if (b.exact) continue;
-            if (selection_holds_on(b, sp)) {
-                out = std::move(b);
-                return true;
-            }
-        }
-    }
-    return false;
-}
-
 // Selects the solution among the real roots of f (simple-root case).
 void select_simple_root(ExactSolution& sol, bool fast) {
     const Invariants& v = sol.ec.inv;
@@ -299,93 +149,6 @@ void select_simple_root(ExactSolution& sol, bool fast) {
         sol.ec.d = 0;
         sol.ec.y = Quad(yq);
         sol.ec.x = Quad(eval(sol.xnum, yq) / eval(sol.den, yq));
-    }
-}
-
-std::string join_poly_text(const ZPoly& f, std::vector<std::string>& out) {
-    out.clear();
-    for (const auto& c : f) out.push_back(c.get_str(10));
-    return {};
-}
-
-// Certified isolating interval of y = p + q sqrt(d) (q != 0, d not a
-// square) for its minimal polynomial m(y) = (y - p)^2 - q^2 d.
-void quad_interval(const Quad& y, const mpq_class& d, ZPoly& m, mpq_class& lo, mpq_class& hi) {
-    QPoly mq = {y.p * y.p - y.q * y.q * d, -2 * y.p, mpq_class(1)};
-    m = primitive(mq);
-    for (mpfr_prec_t p = 64;; p *= 2) {
-        Ival s(p), a(p), b(p), r(p);
-        iv_set(s, d);
-        iv_sqrt(s, s);
-        iv_set(b, y.q);
-        iv_set(a, y.p);
-        iv_mul(r, b, s);
-        iv_add(r, r, a);
-        mpfr_get_q(lo.get_mpq_t(), r.lo);
-        mpfr_get_q(hi.get_mpq_t(), r.hi);
-        if (sign_at(m, lo) * sign_at(m, hi) < 0) return;
-    }
-}
-
-void fill_algebraic(ExactSolution& sol, AlgebraicDescription& ad) {
-    const ExactClassification& ec = sol.ec;
-    normalize(sol.ec.inv);
-    const Invariants& v = ec.inv;
-    const std::string bc = ", b = " + rational_text(v.b) + ", c = " + rational_text(v.c);
-    const std::string xform = "x = (1 + y - 2*c*y^2)/(1 + 2*b*y)" + bc;
-    auto rational_y = [&](const mpq_class& yv) {
-        ZPoly lin = primitive(QPoly{-yv, mpq_class(1)});
-        join_poly_text(lin, ad.factor);
-        ad.lo = ad.hi = rational_text(yv);
-    };
-    auto field_y = [&]() {
-        if (sgn(ec.d) == 0 || sgn(ec.y.q) == 0) {
-            rational_y(ec.y.p);
-            return;
-        }
-        ZPoly m;
-        mpq_class lo, hi;
-        quad_interval(ec.y, ec.d, m, lo, hi);
-        join_poly_text(m, ad.factor);
-        ad.lo = rational_text(lo);
-        ad.hi = rational_text(hi);
-    };
-    switch (ec.kind) {
-        case SolutionKind::parallel:
-            ad.kind = "parallel";
-            field_y();
-            ad.x_expression = "x = 0, y = 1/sqrt(c), c = " + rational_text(v.c);
-            break;
-        case SolutionKind::on_sphere:
-            ad.kind = "receiver_on_sphere";
-            rational_y(mpq_class(0));
-            ad.x_expression = "x = 1, y = 0 (N = S)";
-            break;
-        case SolutionKind::pole: {
-            ad.kind = "pole";
-            rational_y(ec.y.p);
-            mpq_class a2 = 2 * v.a;
-            ad.x_expression = "x = " + rational_text(ec.x.p) + " + (" + rational_text(ec.x.q) + ")*sqrt(" +
-                              rational_text(ec.d) + ") (root of a*x^2 - x + (c*y^2 - 1) = 0, a = " +
-                              rational_text(v.a) + bc + ")";
-            break;
-        }
-        case SolutionKind::grazing:
-            ad.kind = "quartic_factor";
-            field_y();
-            ad.x_expression = "x = 1 - y (grazing: N is the tangency point)";
-            break;
-        default:
-            ad.kind = "quartic_factor";
-            if (sol.algebraic) {
-                join_poly_text(sol.root.f, ad.factor);
-                ad.lo = rational_text(sol.root.lo);
-                ad.hi = rational_text(sol.root.hi);
-            } else {
-                field_y();
-            }
-            ad.x_expression = xform;
-            break;
     }
 }
 
@@ -470,7 +233,10 @@ int exact_coordinate_sign(const Query& q, int i, const mpq_class& t) {
 
 namespace alhazen {
 
-Result solve_exact(const Query& q, const SolveOptions& opt) { return core::solve_exact_with(q, opt, true); }
+Result solve_exact(const Query& q, const SolveOptions& opt) {
+    require_finite(q);  // NaN / infinity: std::invalid_argument naming the field, as on every path
+    return core::solve_exact_with(q, opt, true);
+}
 
 }  // namespace alhazen
 

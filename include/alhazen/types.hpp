@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -129,6 +130,11 @@ Query to_query(const DoubleQuery& q);
 /// Returns true when every input of `q` is exactly a binary64 value (then the
 /// fast path accepts it and the certified path can filter it).
 bool is_double_query(const Query& q) noexcept;
+
+/// Returns the DoubleQuery with exactly the values of `q` when every input is
+/// exactly a binary64 value (is_double_query(q)), guaranteed nothing rounded;
+/// std::nullopt otherwise (non_double_field(q) names the first such input).
+std::optional<DoubleQuery> to_double_query(const Query& q) noexcept;
 
 /// The names of the ten inputs, as in messages and the CSV header:
 /// "sx","sy","sz","lx","ly","lz","cx","cy","cz","r".

@@ -14,12 +14,12 @@
 #include <utility>
 
 #include "alhazen/alhazen.hpp"
+#include "alhazen_version.hpp"  // generated from project(VERSION) (cmake/version.hpp.in)
 #include "core/exact_number.hpp"
 
 namespace alhazen {
 
-// Keep in sync with project(VERSION) in CMakeLists.txt.
-const char* version() noexcept { return "0.1.0"; }
+const char* version() noexcept { return ALHAZEN_VERSION_STRING; }
 
 std::string Number::exact_text() const {
     if (!is_double_) return rational_;
@@ -85,6 +85,18 @@ Query to_query(const DoubleQuery& q) {
     }
     out.radius = Number(q.radius);
     return out;
+}
+
+std::optional<DoubleQuery> to_double_query(const Query& q) noexcept {
+    if (!is_double_query(q)) return std::nullopt;
+    DoubleQuery d;
+    for (int i = 0; i < 3; ++i) {
+        d.s[i] = q.s[i].as_double();
+        d.l[i] = q.l[i].as_double();
+        d.center[i] = q.center[i].as_double();
+    }
+    d.radius = q.radius.as_double();
+    return d;
 }
 
 const char* to_string(Status s) noexcept {

@@ -14,7 +14,7 @@
 //     every other flag (parallel, grazing, pole, multiple_root) goes to the
 //     exact path (solve_fallbacks);
 //   - otherwise the kernel's approximation, the certificate (krawczyk.hpp),
-//     the irrationality proof (rational_test.hpp: y* irrational, so N is not
+//     the irrationality proof (irrationality.hpp: y* irrational, so N is not
 //     reported exactly by the exact path), a rounding test per coordinate,
 //     and enclosures of width <= 2^-bits; any failure: the exact path.
 // Rounding test: with the enclosure v in [c - r, c + r] and n = RN(c), the
@@ -29,6 +29,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <string>
 
 #include "alhazen/alhazen.hpp"
@@ -38,7 +39,7 @@
 #include "paths/kernel.hpp"
 #include "paths/krawczyk.hpp"
 #include "paths/paths_internal.hpp"
-#include "paths/rational_test.hpp"
+#include "paths/irrationality.hpp"
 
 namespace alhazen {
 namespace paths {
@@ -196,20 +197,14 @@ Result solve_certified_with(const Query& query, const SolveOptions& opt, Certifi
     require_finite(query);  // NaN / infinity: std::invalid_argument naming the field, as on every path
     if (stats) ++stats->queries;
     if (opt.bits < 1 || opt.bits > max_bits) return solve_exact(query, opt);  // throws the exact path's error
-    if (!is_double_query(query)) {
+    const std::optional<DoubleQuery> q = to_double_query(query);
+    if (!q) {
         if (stats) ++stats->non_double_inputs;
         return solve_exact(query, opt);
     }
     if (opt.want_algebraic || opt.bits > certified_max_bits) return exact_fallback(query, opt, stats);
-    DoubleQuery q;
-    for (int i = 0; i < 3; ++i) {
-        q.s[i] = query.s[i].as_double();
-        q.l[i] = query.l[i].as_double();
-        q.center[i] = query.center[i].as_double();
-    }
-    q.radius = query.radius.as_double();
     static const CertFn impl = pick_cert();
-    return (allow_fma ? impl : &cert_generic)(query, q, opt, stats);
+    return (allow_fma ? impl : &cert_generic)(query, *q, opt, stats);
 }
 
 }  // namespace paths

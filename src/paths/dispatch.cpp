@@ -10,6 +10,7 @@
 // record whose solve throws (std::bad_alloc, a resource limit, the fast path
 // given a non-binary64 input) gets a Result with a non-empty `error` and the
 // other records are unaffected; `bits` out of range throws before any work.
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -19,17 +20,6 @@
 namespace alhazen {
 
 namespace {
-
-DoubleQuery to_double_query(const Query& q) {
-    DoubleQuery d;
-    for (int i = 0; i < 3; ++i) {
-        d.s[i] = q.s[i].as_double();
-        d.l[i] = q.l[i].as_double();
-        d.center[i] = q.center[i].as_double();
-    }
-    d.radius = q.radius.as_double();
-    return d;
-}
 
 void check_options(const SolveOptions& opt) {
     if (opt.bits < 1 || opt.bits > max_bits)
@@ -46,8 +36,11 @@ Result solve(const Query& q, Path path, const SolveOptions& opt, CertifiedStats*
         case Path::certified:
             return solve_certified(q, opt, stats);
         case Path::fast: {
-            if (!is_double_query(q)) throw std::invalid_argument("the fast path takes binary64 inputs only");
-            FastResult f = solve_fast(to_double_query(q));
+            const std::optional<DoubleQuery> d = to_double_query(q);
+            if (!d)
+                throw std::invalid_argument(std::string("the fast path takes binary64 inputs only: input ") +
+                                            non_double_field(q) + " is not a binary64 value");
+            FastResult f = solve_fast(*d);
             Result r;
             r.classification = f.classification;
             r.n = f.n;

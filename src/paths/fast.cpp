@@ -62,7 +62,7 @@ bool finite3(const std::array<double, 3>& n) {
     return std::isfinite(n[0]) && std::isfinite(n[1]) && std::isfinite(n[2]);
 }
 
-// The selection conditions of math.md (x > 0, y >= 0, N.S >= 1, N.L >= 1),
+// The selection conditions of docs/derivation.md §3.2, Theorem 2 (x > 0, y >= 0, N.S >= 1, N.L >= 1),
 // checked in double with a relative slack: a Newton iteration that converged
 // to another root of {p, q} fails them.
 bool selection_holds(const FilterValues& fv, double r, double x, double y) noexcept {

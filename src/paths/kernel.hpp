@@ -20,7 +20,7 @@
 // there) and at grazing (the reflected and transmitted branches cross).
 // Stage 2 (double-double): one or more Newton steps on the system
 //   F1 = |x s + y l|^2 - R^2 = 0,  F2 = 2 y (N.l) + R^2 (x - y - 1) = 0
-// (R^2 p and R^2 q of math.md, N = x s + y l), with the residual computed in
+// (R^2 p and R^2 q of docs/derivation.md §3, N = x s + y l), with the residual computed in
 // double-double from the exact differences s = S-C, l = L-C, and the
 // Jacobian in double.  The Jacobian is nonsingular at a simple intersection,
 // which includes the pole (see docs/paths.md).  N - C = x s + y l is formed

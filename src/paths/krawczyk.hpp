@@ -10,7 +10,7 @@
 //     implies that F has exactly one zero in X, and it lies in K(X).  F(m) is
 //     enclosed in double-double intervals (interval.hpp), J(X), Y and the
 //     contraction term in double intervals.
-//  2. Selection (math.md, Theorem 2): on K(X), x > 0, y > 0, N.S - 1 > 0
+//  2. Selection (docs/derivation.md §3.2, Theorem 2): on K(X), x > 0, y > 0, N.S - 1 > 0
 //     (x A + y B - R^2 > 0), N.L - 1 > 0 (x B + y K - R^2 > 0), so the zero is
 //     a root of {p, q} passing the selection rule: it IS the solution (the
 //     rule singles out one root).

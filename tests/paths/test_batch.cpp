@@ -6,6 +6,8 @@
 #define BOOST_TEST_MODULE batch
 #include <boost/test/unit_test.hpp>
 
+#include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -74,7 +76,10 @@ BOOST_AUTO_TEST_CASE(options_error_is_the_same_for_any_thread_count) {
 
 // The fast path given a non-binary64 input throws std::invalid_argument in
 // solve(); in a batch that is this record's outcome only.
-const char* const fast_path_error = "the fast path takes binary64 inputs only";
+// The message names the first input that is not binary64.
+std::string fast_path_error(const char* field) {
+    return std::string("the fast path takes binary64 inputs only: input ") + field + " is not a binary64 value";
+}
 
 Number non_double_tenth() {
     NumberParse tenth = parse_number("0.1");
@@ -105,8 +110,8 @@ BOOST_AUTO_TEST_CASE(a_failing_record_keeps_the_others_answers) {
         std::vector<Result> r;
         BOOST_REQUIRE_NO_THROW(r = solve_batch(qs, Path::fast, SolveOptions{}, t));
         BOOST_REQUIRE_EQUAL(r.size(), qs.size());
-        BOOST_TEST(r[700].error == fast_path_error);
-        BOOST_TEST(r[1200].error == fast_path_error);
+        BOOST_TEST(r[700].error == fast_path_error("sx"));
+        BOOST_TEST(r[1200].error == fast_path_error("ly"));
         std::size_t bad = 0;
         for (std::size_t i = 0; i < qs.size(); ++i)
             if (i != 700 && i != 1200) bad += !r[i].error.empty() || !same_answer(r[i], alone[i]);
@@ -133,7 +138,7 @@ BOOST_AUTO_TEST_CASE(a_failing_record_in_a_small_batch) {
             BOOST_REQUIRE_NO_THROW(r = solve_batch(qs, p, SolveOptions{}, t));
             BOOST_REQUIRE_EQUAL(r.size(), 4u);
             const bool fast = p == Path::fast;
-            BOOST_TEST(r[1].error == (fast ? fast_path_error : ""));
+            BOOST_TEST(r[1].error == (fast ? fast_path_error("sz") : std::string()));
             for (std::size_t i : {std::size_t(0), std::size_t(2), std::size_t(3)}) BOOST_TEST(r[i].error.empty());
             for (std::size_t i : {std::size_t(0), std::size_t(2)}) {
                 BOOST_TEST((r[i].classification.status == Status::reflects));
@@ -143,4 +148,30 @@ BOOST_AUTO_TEST_CASE(a_failing_record_in_a_small_batch) {
             }
             BOOST_TEST((r[3].classification.status == Status::invalid));
         }
+}
+
+BOOST_AUTO_TEST_CASE(to_double_query_keeps_every_value_or_declines) {
+    // Every binary64 value, -0 and the subnormals included, is kept bit for
+    // bit; one non-binary64 input (0.1 as the rational 1/10) in any of the
+    // ten fields gives std::nullopt.
+    DoubleQuery d;
+    d.s = {-0.0, 0x1p-1074, 0x1.fffffffffffffp+1023};
+    d.l = {3.0, -0x1.8p-1022, 0.1};
+    d.center = {1.0, -2.0, 0x1p-20};
+    d.radius = 0.75;
+    const std::optional<DoubleQuery> back = to_double_query(to_query(d));
+    BOOST_REQUIRE(back.has_value());
+    const double* a[10] = {&d.s[0], &d.s[1], &d.s[2], &d.l[0], &d.l[1], &d.l[2], &d.center[0], &d.center[1], &d.center[2], &d.radius};
+    const double* b[10] = {&back->s[0], &back->s[1], &back->s[2], &back->l[0], &back->l[1], &back->l[2],
+                           &back->center[0], &back->center[1], &back->center[2], &back->radius};
+    for (int i = 0; i < 10; ++i) {
+        BOOST_TEST(std::memcmp(a[i], b[i], sizeof(double)) == 0, "field " << input_field_names[i]);
+    }
+    for (std::size_t i = 0; i < 10; ++i) {
+        Query q = to_query(d);
+        Number* slot[10] = {&q.s[0], &q.s[1], &q.s[2], &q.l[0], &q.l[1], &q.l[2], &q.center[0], &q.center[1], &q.center[2], &q.radius};
+        *slot[i] = non_double_tenth();
+        BOOST_TEST(!to_double_query(q).has_value(), "field " << input_field_names[i]);
+        BOOST_TEST(std::string(non_double_field(q)) == input_field_names[i]);
+    }
 }

@@ -186,7 +186,7 @@ BOOST_AUTO_TEST_CASE(certified_option_variants_and_instantiations) {
             }
             compare(q, SolveOptions{}, what + " portable instantiation", i % 4 == 0, true);
         }
-    // Hand case (math.md): S = (2,0,0), L = (0,2,0): N = (sqrt2/2, sqrt2/2, 0).
+    // Hand case (docs/derivation.md): S = (2,0,0), L = (0,2,0): N = (sqrt2/2, sqrt2/2, 0).
     Query h;
     h.s = {Number(2.0), Number(0.0), Number(0.0)};
     h.l = {Number(0.0), Number(2.0), Number(0.0)};

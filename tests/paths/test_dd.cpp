@@ -22,7 +22,7 @@
 #include "paths/dd.hpp"
 #include "paths/hexfloat.hpp"
 #include "paths/interval.hpp"
-#include "paths/rational_test.hpp"
+#include "paths/irrationality.hpp"
 #include "support/exact_input.hpp"
 #include "support/random.hpp"
 #include "support/random_cases.hpp"

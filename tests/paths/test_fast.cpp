@@ -318,7 +318,7 @@ BOOST_AUTO_TEST_CASE(seed_method_reproduces_its_documented_gaps) {
     BOOST_TEST(r.found);
     BOOST_TEST(std::fabs(r.n[0] - 0x1.6a09e667f3bcdp-1) < 1e-12);
     BOOST_TEST(std::fabs(r.n[1] - 0x1.6a09e667f3bcdp-1) < 1e-12);
-    // Shadowed S = (3,0,0), L = (-2,1/2,0) (math.md): the seed's rule accepts an invisible root.
+    // Shadowed S = (3,0,0), L = (-2,1/2,0) (docs/derivation.md §3.2): the seed's rule accepts an invisible root.
     q.s = {3.0, 0.0, 0.0};
     q.l = {-2.0, 0.5, 0.0};
     BOOST_TEST(static_cast<int>(classify(to_query(q)).status) == static_cast<int>(Status::shadowed));

@@ -10,8 +10,8 @@
 // lowest terms, Q divides the leading coefficient of the integer polynomial
 // 2^m R^6 r, so for a prime p with c4 != 0 mod p, P/Q mod p is a root of r
 // mod p.  Hence a prime p with c4 != 0 mod p and no root of r mod p proves
-// that r has no rational root.  (The exact path's filter in
-// src/core/refinement.cpp uses the same argument.)
+// that r has no rational root (core/modular.hpp, shared with the exact
+// path's filter in src/core/refinement.cpp).
 // Modulo p with R invertible, r depends only on a = A/R^2, b = B/R^2,
 // c = K/R^2 (A = |S-C|^2, B = (S-C).(L-C), K = |L-C|^2), and is linear in a:
 //   r = a alpha(c, y) + beta(b, c, y),
@@ -24,12 +24,14 @@
 // M1 = 5*7*...*23 and M2 = 29*...*47 (both < 2^32, so products fit in 64
 // bits) with a table of 2^e mod M for every binary64 exponent e; primes 53 to
 // 131 are tried by direct evaluation only when all of those fail (about 1%).
-#include "paths/rational_test.hpp"
+#include "paths/irrationality.hpp"
 
 #include <array>
 #include <cstdint>
 #include <cstring>
 #include <vector>
+
+#include "core/modular.hpp"
 
 namespace alhazen::paths {
 
@@ -47,19 +49,9 @@ constexpr u64 M1 = 5ull * 7 * 11 * 13 * 17 * 19 * 23;  // 37182145
 constexpr u64 M2 = 29ull * 31 * 37 * 41 * 43 * 47;     // 2756205443
 constexpr unsigned P1[] = {5, 7, 11, 13, 17, 19, 23};
 constexpr unsigned P2[] = {29, 31, 37, 41, 43, 47};
-constexpr unsigned P3[] = {53, 59, 61, 67, 71, 73, 79, 83, 89, 97, 101, 103, 107, 109, 113, 127, 131};
 constexpr int emin = -1074, emax = 971;  // binary64 value = mant 2^e, e in [emin, emax]
 
-u64 powmod(u64 b, u64 e, u64 m) {
-    u64 r = 1 % m;
-    b %= m;
-    while (e) {
-        if (e & 1) r = (r * b) % m;
-        b = (b * b) % m;
-        e >>= 1;
-    }
-    return r;
-}
+using core::powmod;
 
 struct Tables {
     std::vector<std::uint32_t> pow1, pow2;  // 2^e mod M1, M2 for e in [emin, emax]
@@ -192,13 +184,7 @@ bool no_root_direct(const DoubleQuery& q, u64 p) {
     c[2] = (R4 * ((v.A + 2 * v.B + v.K) % p) % p + p - 4 * (v.R2 * AK % p) % p) % p;
     c[1] = 2 * (R4 * ((v.A + p - v.B) % p) % p) % p;
     c[0] = R4 * ((v.A + p - v.R2) % p) % p;
-    if (c[4] == 0) return false;
-    for (u64 y = 0; y < p; ++y) {
-        u64 acc = c[4];
-        for (int k = 3; k >= 0; --k) acc = (acc * y + c[k]) % p;
-        if (acc == 0) return false;
-    }
-    return true;
+    return core::no_root_mod(c, 5, p);
 }
 
 }  // namespace
@@ -212,8 +198,8 @@ bool quartic_has_no_rational_root(const DoubleQuery& q) noexcept {
     const Inv4 v2 = invariants(q, M2, [&t](double x) { return residue<M2>(x, t.pow2); });
     for (unsigned p : P2)
         if (no_root_table(t, k++, p, v2)) return true;
-    for (unsigned p : P3)
-        if (no_root_direct(q, p)) return true;
+    for (unsigned p : core::small_primes)  // the primes above 47 (P1, P2 hold the rest)
+        if (p > P2[sizeof P2 / sizeof P2[0] - 1] && no_root_direct(q, p)) return true;
     return false;
 }
 

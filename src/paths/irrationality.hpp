@@ -1,4 +1,4 @@
-// alhazen paths — exact proof that r has no rational root (rational_test.cpp;
+// alhazen paths — exact proof that r has no rational root (irrationality.cpp;
 // docs/paths.md, "Irrationality certificate").
 #pragma once
 
@@ -6,7 +6,7 @@
 
 namespace alhazen::paths {
 
-/// Returns true only if the quartic r(y) of q (math.md) certainly has no
+/// Returns true only if the quartic r(y) of q (docs/derivation.md §3) certainly has no
 /// rational root: some odd prime p with p not dividing the leading
 /// coefficient leaves r without a root modulo p.  false means "not proved"
 /// (r may or may not have a rational root).  Requires non-parallel q.

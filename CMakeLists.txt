@@ -30,13 +30,14 @@ if(NOT ALHAZEN_HAVE_FAST_FLOAT)
   message(FATAL_ERROR "fast_float/fast_float.h not found: install libfast-float-dev (scripts/install-deps.sh)")
 endif()
 
-# --- Common compile options (docs/numeric.md) --------------------------------
-# The error bounds of the floating-point filters assume IEEE-754 binary64,
-# round to nearest, no contraction of a*b+c into an fma, no fast-math.
+# --- Common compile options ---------------------------------------------------
+# The floating-point flags the error bounds rely on are stated and checked in
+# cmake/fp_model.cmake (docs/numeric.md); alhazen_options carries them and the
+# warnings to every target of the build (never exported).
+include(cmake/fp_model.cmake)
 add_library(alhazen_options INTERFACE)
 target_compile_options(alhazen_options INTERFACE
-  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
-  -ffp-contract=off -fno-fast-math)
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion ${ALHAZEN_FP_FLAGS})
 if(ALHAZEN_WERROR)
   target_compile_options(alhazen_options INTERFACE -Werror)
 endif()
@@ -44,36 +45,52 @@ if(ALHAZEN_SANITIZE)
   target_compile_options(alhazen_options INTERFACE -fsanitize=${ALHAZEN_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(alhazen_options INTERFACE -fsanitize=${ALHAZEN_SANITIZE})
 endif()
-target_compile_definitions(alhazen_options INTERFACE $<$<CONFIG:Release>:NDEBUG> $<$<CONFIG:RelWithDebInfo>:NDEBUG>
-  CGAL_DISABLE_ROUNDING_MATH_CHECK=1)
+target_compile_definitions(alhazen_options INTERFACE $<$<CONFIG:Release>:NDEBUG> $<$<CONFIG:RelWithDebInfo>:NDEBUG>)
 
-# --- Library components -------------------------------------------------------
-# One static library per stage group; alhazen::alhazen links them all.
-#   core     : numbers, exact predicates, quartic, isolation, refinement, rounding, exact solve
-#   paths    : fast path, filters, certified path, batches
-#   formats  : record parsing and JSON Lines / CSV writers
-#   datasets : reference dataset generation, verification, plots
+# The version, from project() only: src/core/numbers.cpp includes the
+# generated alhazen_version.hpp.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/alhazen_version.hpp @ONLY)
+
+# --- Library components (docs/architecture.md) ---------------------------------
+# One static library per room, each linking exactly what its sources include:
+#   core     : numbers, exact predicates, quartic, isolation, refinement,
+#              rounding, exact solve, the worker pool     -> GMP, MPFR, Threads
+#   paths    : fast path, filters, certified path, batches -> core
+#   formats  : number text, record reading, JSON/CSV writing, output files -> core
+#   datasets : families, generate, manifest, verify, plots -> paths, formats, core
+# alhazen::alhazen links them all.  CGAL (header-only) reaches one translation
+# unit only: the object library alhazen_core_cgal (src/core/isolation.cpp),
+# whose objects go into alhazen_core; the installed archives need GMP and
+# MPFR alone.
+set(ALHAZEN_CGAL_SOURCES ${PROJECT_SOURCE_DIR}/src/core/isolation.cpp)
+add_library(alhazen_core_cgal OBJECT ${ALHAZEN_CGAL_SOURCES})
+target_include_directories(alhazen_core_cgal PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
+# CGAL's usage requirements (-frounding-math, CGAL_USE_GMPXX, Boost's include
+# path) stay on this target: PRIVATE, and the objects are added as sources.
+target_link_libraries(alhazen_core_cgal PRIVATE alhazen_options CGAL::CGAL PkgConfig::GMP PkgConfig::MPFR)
+target_compile_definitions(alhazen_core_cgal PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK=1)
+set_target_properties(alhazen_core_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 set(ALHAZEN_COMPONENTS core paths formats datasets)
 set(ALHAZEN_COMPONENT_TARGETS)
-set(_prev "")
 foreach(comp IN LISTS ALHAZEN_COMPONENTS)
   file(GLOB _srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${comp}/*.cpp)
-  if(NOT _srcs)
-    continue()
-  endif()
-  add_library(alhazen_${comp} STATIC ${_srcs})
+  list(REMOVE_ITEM _srcs ${ALHAZEN_CGAL_SOURCES})
+  add_library(alhazen_${comp} STATIC ${_srcs} ${PROJECT_SOURCE_DIR}/cmake/fp_model_check.cpp)
   target_include_directories(alhazen_${comp}
     PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  # CGAL (header-only) only inside the build: the installed archives need GMP and MPFR alone.
-  target_link_libraries(alhazen_${comp} PRIVATE $<BUILD_INTERFACE:alhazen_options> $<BUILD_INTERFACE:CGAL::CGAL> PkgConfig::MPFR PkgConfig::GMP Threads::Threads)
-  if(_prev)
-    target_link_libraries(alhazen_${comp} PUBLIC ${_prev})
-  endif()
+  target_link_libraries(alhazen_${comp} PRIVATE $<BUILD_INTERFACE:alhazen_options>)
   set_target_properties(alhazen_${comp} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${comp})
   list(APPEND ALHAZEN_COMPONENT_TARGETS alhazen_${comp})
-  set(_prev alhazen_${comp})
 endforeach()
+# The true dependencies (the #includes and the symbols of each room).
+target_sources(alhazen_core PRIVATE $<TARGET_OBJECTS:alhazen_core_cgal>)
+target_include_directories(alhazen_core PRIVATE ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(alhazen_core PUBLIC PkgConfig::GMP PkgConfig::MPFR PRIVATE Threads::Threads)
+target_link_libraries(alhazen_paths PUBLIC alhazen_core)
+target_link_libraries(alhazen_formats PUBLIC alhazen_core)
+target_link_libraries(alhazen_datasets PUBLIC alhazen_paths alhazen_formats alhazen_core)
 
 add_library(alhazen INTERFACE)
 target_link_libraries(alhazen INTERFACE ${ALHAZEN_COMPONENT_TARGETS})
@@ -100,7 +117,7 @@ if(ALHAZEN_CLI_SOURCES)
     message(FATAL_ERROR "CLI11 not found (CLI/CLI.hpp): install libcli11-dev (scripts/install-deps.sh)")
   endif()
   target_include_directories(alhazen_cli SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
-  target_link_libraries(alhazen_cli PRIVATE alhazen alhazen_options CGAL::CGAL PkgConfig::MPFR PkgConfig::GMP Threads::Threads)
+  target_link_libraries(alhazen_cli PRIVATE alhazen alhazen_options)
   install(TARGETS alhazen_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
@@ -110,7 +127,11 @@ foreach(src IN LISTS ALHAZEN_BENCH_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   add_executable(alhazen_${name} ${src})
   target_include_directories(alhazen_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
-  target_link_libraries(alhazen_${name} PRIVATE alhazen alhazen_options CGAL::CGAL PkgConfig::MPFR PkgConfig::GMP Threads::Threads)
+  target_link_libraries(alhazen_${name} PRIVATE alhazen alhazen_options)
+  if(name STREQUAL "bench_exact")  # compares against CGAL directly
+    target_link_libraries(alhazen_${name} PRIVATE CGAL::CGAL)
+    target_compile_definitions(alhazen_${name} PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK=1)
+  endif()
 endforeach()
 
 # --- Python module (python/, docs/python.md) -------------------------------------

@@ -1,5 +1,6 @@
 # Every tests/<group>/test_*.cpp is one Boost.Test executable registered with
-# CTest.  Tests link the whole library; CLI tests get the tool's path.
+# CTest.  Tests link the whole library (never CGAL: only the library's
+# isolation.cpp includes it); CLI tests get the tool's path.
 find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
 
 file(GLOB ALHAZEN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
@@ -11,7 +12,7 @@ foreach(src IN LISTS ALHAZEN_TEST_SOURCES)
   add_executable(${tgt} ${src})
   target_include_directories(${tgt} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(${tgt} PRIVATE alhazen alhazen_options Boost::unit_test_framework
-    CGAL::CGAL PkgConfig::MPFR PkgConfig::GMP Threads::Threads)
+    PkgConfig::MPFR PkgConfig::GMP Threads::Threads)
   target_compile_definitions(${tgt} PRIVATE BOOST_TEST_DYN_LINK
     ALHAZEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(TARGET alhazen_cli)

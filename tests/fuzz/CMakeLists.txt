@@ -12,7 +12,7 @@ endif()
 
 set(ALHAZEN_FUZZ_INSTRUMENT -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
     -fno-omit-frame-pointer -g)
-foreach(comp_target IN LISTS ALHAZEN_COMPONENT_TARGETS)
+foreach(comp_target IN LISTS ALHAZEN_COMPONENT_TARGETS ITEMS alhazen_core_cgal)
   target_compile_options(${comp_target} PRIVATE ${ALHAZEN_FUZZ_INSTRUMENT})
 endforeach()
 
@@ -24,7 +24,7 @@ foreach(src IN LISTS ALHAZEN_FUZZ_SOURCES)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
     -fno-omit-frame-pointer -g)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(${name} PRIVATE alhazen alhazen_options CGAL::CGAL PkgConfig::MPFR PkgConfig::GMP
+  target_link_libraries(${name} PRIVATE alhazen alhazen_options PkgConfig::MPFR PkgConfig::GMP
     Threads::Threads)
   list(APPEND ALHAZEN_FUZZ_TARGETS ${name})
 endforeach()

@@ -17,7 +17,7 @@
 
 #include "alhazen/alhazen.hpp"
 #include "formats/output_file.hpp"
-#include "formats/records.hpp"
+#include "formats/json_writer.hpp"
 
 namespace alhazen::cli {
 

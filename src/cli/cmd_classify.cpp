@@ -14,6 +14,9 @@
 #include "cli/command.hpp"
 #include "cli/options.hpp"
 #include "core/parallel.hpp"
+#include "formats/record_reader.hpp"
+#include "formats/json_writer.hpp"
+#include "formats/csv_writer.hpp"
 
 namespace alhazen::cli {
 

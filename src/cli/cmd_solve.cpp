@@ -19,6 +19,9 @@
 
 #include "cli/command.hpp"
 #include "cli/options.hpp"
+#include "formats/record_reader.hpp"
+#include "formats/json_writer.hpp"
+#include "formats/csv_writer.hpp"
 
 namespace alhazen::cli {
 

@@ -34,7 +34,7 @@
 #include "datasets/verify_io.hpp"
 #include "datasets/verify_run.hpp"
 #include "formats/output_file.hpp"
-#include "formats/records.hpp"
+#include "formats/json_writer.hpp"
 
 namespace alhazen::cli {
 

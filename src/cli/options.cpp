@@ -7,6 +7,7 @@
 // exit 2; a repeated option is one too, by App); a file that cannot be
 // opened (exit 2, naming the file and strerror).
 #include "cli/options.hpp"
+#include "formats/record_reader.hpp"
 
 #include <cerrno>
 #include <cstdio>

@@ -19,7 +19,7 @@
 
 #include "alhazen/alhazen.hpp"
 #include "cli/app.hpp"
-#include "formats/records.hpp"
+#include "formats/record_reader.hpp"
 
 namespace alhazen::cli {
 

@@ -12,7 +12,9 @@
 #include <cstdlib>
 
 #include "datasets/json_read.hpp"
-#include "formats/records.hpp"
+#include "formats/record_reader.hpp"
+#include "formats/json_writer.hpp"
+#include "formats/csv_writer.hpp"
 
 namespace alhazen::datasets {
 

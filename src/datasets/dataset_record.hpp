@@ -24,6 +24,7 @@
 
 #include "alhazen/types.hpp"
 #include "datasets/families.hpp"
+#include "formats/csv_writer.hpp"
 
 namespace alhazen::datasets {
 

@@ -20,6 +20,7 @@
 #include <string>
 
 #include "datasets/dataset_record.hpp"
+#include "formats/json_writer.hpp"
 
 namespace alhazen::datasets {
 

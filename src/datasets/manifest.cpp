@@ -24,7 +24,7 @@
 #include "datasets/dataset_record.hpp"
 #include "datasets/generate.hpp"
 #include "datasets/json_read.hpp"
-#include "formats/records.hpp"
+#include "formats/json_writer.hpp"
 
 namespace alhazen::datasets {
 

@@ -22,7 +22,7 @@
 #include <cstring>
 
 #include "datasets/verify_io.hpp"
-#include "formats/records.hpp"
+#include "formats/json_writer.hpp"
 
 namespace alhazen::datasets {
 

@@ -16,7 +16,7 @@
 #include "alhazen/alhazen.hpp"
 #include "datasets/fast_format.hpp"
 #include "datasets/json_read.hpp"
-#include "formats/records.hpp"
+#include "formats/json_writer.hpp"
 
 namespace alhazen::datasets {
 

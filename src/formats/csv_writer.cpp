@@ -8,7 +8,8 @@
 // quoted per RFC 4180 when they contain a comma, a quote, CR or LF.  A
 // coordinate of N that rounds to an infinity is the cell "Infinity" or
 // "-Infinity" in n_* and n_decimal_* (hex_double, shortest_decimal).
-#include "formats/records.hpp"
+#include "formats/json_writer.hpp"
+#include "formats/csv_writer.hpp"
 
 namespace alhazen::formats {
 

@@ -21,7 +21,7 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "formats/records.hpp"
+#include "formats/json_writer.hpp"
 
 namespace alhazen::formats {
 

@@ -23,7 +23,7 @@
 #include <istream>
 #include <sstream>
 
-#include "formats/records.hpp"
+#include "formats/record_reader.hpp"
 
 namespace alhazen::formats {
 

@@ -13,7 +13,7 @@
 #include "datasets/dataset_record.hpp"
 #include "datasets/fast_format.hpp"
 #include "datasets/json_read.hpp"
-#include "formats/records.hpp"
+#include "formats/json_writer.hpp"
 #include "support/random.hpp"
 
 using namespace alhazen;

@@ -21,7 +21,9 @@
 
 #include "alhazen/alhazen.hpp"
 #include "datasets/fast_format.hpp"
-#include "formats/records.hpp"
+#include "formats/record_reader.hpp"
+#include "formats/json_writer.hpp"
+#include "formats/csv_writer.hpp"
 
 using namespace alhazen;
 using namespace alhazen::formats;

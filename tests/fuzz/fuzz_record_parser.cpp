@@ -38,7 +38,8 @@
 #include <vector>
 
 #include "alhazen/alhazen.hpp"
-#include "formats/records.hpp"
+#include "formats/record_reader.hpp"
+#include "formats/json_writer.hpp"
 
 namespace {
 

@@ -33,6 +33,8 @@ constexpr Sign sign_of(int v) noexcept { return v > 0 ? Sign::positive : (v < 0 
 template <class T>
 class Uncertain {
 public:
+    /// Constructs the undecided value.
+    constexpr Uncertain() noexcept : value_{}, certain_(false) {}
     /// Returns the undecided value.
     static constexpr Uncertain undecided() noexcept { return Uncertain(); }
     /// Returns the certain value v.
@@ -49,7 +51,6 @@ public:
     constexpr bool is(const T& v) const noexcept { return certain_ && value_ == v; }
 
 private:
-    constexpr Uncertain() noexcept : value_{}, certain_(false) {}
     constexpr Uncertain(T v, bool c) noexcept : value_(std::move(v)), certain_(c) {}
     T value_;
     bool certain_;

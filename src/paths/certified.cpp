@@ -35,6 +35,7 @@
 #include "alhazen/alhazen.hpp"
 #include "core/exact_number.hpp"
 #include "paths/filters.hpp"
+#include "paths/fma_dispatch.hpp"
 #include "paths/hexfloat.hpp"
 #include "paths/kernel.hpp"
 #include "paths/krawczyk.hpp"
@@ -115,15 +116,9 @@ ALHAZEN_INLINE Result certified_kernel(const Query& query, const DoubleQuery& q,
                                        CertifiedStats* st) {
     Result res;
     FilterValues fv;
-    if (!filter_static(q, fv, res.classification)) {
-        const FilterOutcome fo = filter_semistatic(q, fv);
-        if (fo.decided) {
-            res.classification = fo.cls;
-        } else {
-            if (st) ++st->classify_fallbacks;
-            res.classification = classify(query);
-        }
-    }
+    FilterReason why = FilterReason::static_bound;
+    res.classification = classify_filtered(q, fv, [&query] { return classify(query); }, &why);
+    if (st && is_fallback(why)) ++st->classify_fallbacks;
     if (res.classification.status != Status::reflects) return res;
     const Flags fl = res.classification.flags;
     if (!fl.empty()) {
@@ -174,18 +169,9 @@ Result cert_generic(const Query& qq, const DoubleQuery& q, const SolveOptions& o
     return certified_kernel<false>(qq, q, o, s);
 }
 
-#if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
-__attribute__((target("avx2,fma"))) Result cert_fma(const Query& qq, const DoubleQuery& q, const SolveOptions& o,
-                                                    CertifiedStats* s) {
+ALHAZEN_TARGET_FMA Result cert_fma(const Query& qq, const DoubleQuery& q, const SolveOptions& o, CertifiedStats* s) {
     return certified_kernel<true>(qq, q, o, s);
 }
-CertFn pick_cert() {
-    __builtin_cpu_init();
-    return (__builtin_cpu_supports("fma") && __builtin_cpu_supports("avx2")) ? &cert_fma : &cert_generic;
-}
-#else
-CertFn pick_cert() { return &cert_generic; }
-#endif
 
 }  // namespace
 
@@ -203,7 +189,7 @@ Result solve_certified_with(const Query& query, const SolveOptions& opt, Certifi
         return solve_exact(query, opt);
     }
     if (opt.want_algebraic || opt.bits > certified_max_bits) return exact_fallback(query, opt, stats);
-    static const CertFn impl = pick_cert();
+    static const CertFn impl = pick_instantiation(&cert_generic, &cert_fma);  // thread-safe one-time choice
     return (allow_fma ? impl : &cert_generic)(query, *q, opt, stats);
 }
 

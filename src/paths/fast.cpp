@@ -11,8 +11,8 @@
 //                    grazing input was exact already)
 //   - otherwise (including pole and multiple_root): kernel.hpp, stage 1 in
 //     double on the circle, stage 2 Newton in double-double on (p, q).
-// The kernel is compiled twice, with and without FMA (run-time dispatch);
-// both give the stated error bound.  A valid input never yields NaN or inf:
+// The kernel is compiled twice, with and without FMA (run-time dispatch,
+// fma_dispatch.hpp); both give the stated error bound.  A valid input never yields NaN or inf:
 // inputs whose differences cannot be scaled into range, and inputs where the
 // double-double Newton iteration does not converge (quadratic error model)
 // within 6 steps or lands on a root that fails the selection conditions (ill-conditioned
@@ -30,6 +30,7 @@
 #include "core/rounding.hpp"
 #include "paths/dd.hpp"
 #include "paths/filters.hpp"
+#include "paths/fma_dispatch.hpp"
 #include "paths/kernel.hpp"
 #include "paths/paths_internal.hpp"
 
@@ -101,10 +102,7 @@ template <bool F>
 ALHAZEN_INLINE FastResult fast_kernel(const DoubleQuery& q) {
     FastResult out;
     FilterValues fv;
-    if (!filter_static(q, fv, out.classification)) {
-        const FilterOutcome fo = filter_semistatic(q, fv);
-        out.classification = fo.decided ? fo.cls : classify(to_query(q));
-    }
+    out.classification = classify_filtered(q, fv, [&q] { return classify(to_query(q)); });
     if (out.classification.status != Status::reflects) return out;
     const Flags fl = out.classification.flags;
     if (fl.has(Flag::receiver_on_sphere)) {
@@ -142,18 +140,10 @@ using FastFn = FastResult (*)(const DoubleQuery&);
 
 FastResult fast_generic(const DoubleQuery& q) { return fast_kernel<false>(q); }
 
-#if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
-__attribute__((target("avx2,fma"))) FastResult fast_fma(const DoubleQuery& q) { return fast_kernel<true>(q); }
-FastFn pick_fast() {
-    __builtin_cpu_init();
-    return (__builtin_cpu_supports("fma") && __builtin_cpu_supports("avx2")) ? &fast_fma : &fast_generic;
-}
-#else
-FastFn pick_fast() { return &fast_generic; }
-#endif
+ALHAZEN_TARGET_FMA FastResult fast_fma(const DoubleQuery& q) { return fast_kernel<true>(q); }
 
 FastResult fast_dispatch(const DoubleQuery& q) {
-    static const FastFn impl = pick_fast();  // thread-safe one-time selection
+    static const FastFn impl = pick_instantiation(&fast_generic, &fast_fma);  // thread-safe one-time choice
     return impl(q);
 }
 

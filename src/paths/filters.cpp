@@ -10,11 +10,7 @@
 
 #include <cmath>
 
-#include "alhazen/alhazen.hpp"
-#include "paths/dd.hpp"
-
 namespace alhazen::paths {
-
 
 bool make_leaves(const DoubleQuery& q, Leaves<double>& v, double* up) noexcept {
     double u = 1.0;
@@ -23,96 +19,48 @@ bool make_leaves(const DoubleQuery& q, Leaves<double>& v, double* up) noexcept {
     return ok;
 }
 
-FilterOutcome filter_classify(const DoubleQuery& q, FilterValues* values) noexcept {
-    FilterOutcome out;
+Uncertain<Classification> filter_classify(const DoubleQuery& q, FilterValues* values) noexcept {
     FilterValues local;
     FilterValues& fv = values ? *values : local;
-    if (filter_static(q, fv, out.cls)) {
-        out.decided = true;
-        return out;
-    }
-    return filter_semistatic(q, fv);
+    const Uncertain<Classification> r = filter_static(q, fv);
+    return r.is_certain() ? r : filter_semistatic(q, fv);
 }
 
-FilterOutcome filter_semistatic(const DoubleQuery& q, FilterValues& fv) noexcept {
-    FilterOutcome out;
-    if (!fv.ok) return out;
+Uncertain<Classification> filter_semistatic(const DoubleQuery& q, const FilterValues& fv) noexcept {
+    if (!fv.ok) return Uncertain<Classification>::undecided();
     const Leaves<double>& v = fv.v;
-    if (!(q.radius > 0.0)) return out;  // bad_radius: exact path
-    if (q.s == q.l) return out;         // receiver_at_light: exact path
-    const AllConstants& K = filter_constants;
-    // Static bound first; the permanents (semi-static bound) only when needed.
     Leaves<Perm> p;
-    bool have_p = false;
-    auto perms = [&]() -> const Leaves<Perm>& {
-        if (!have_p) {
-            for (int i = 0; i < 3; ++i) {
-                p.s[i] = Perm{std::fabs(v.s[i])};
-                p.l[i] = Perm{std::fabs(v.l[i])};
-                p.d[i] = Perm{std::fabs(v.d[i])};
-            }
-            p.r = Perm{std::fabs(v.r)};
-            have_p = true;
-        }
-        return p;
-    };
+    for (int i = 0; i < 3; ++i) {
+        p.s[i] = Perm{std::fabs(v.s[i])};
+        p.l[i] = Perm{std::fabs(v.l[i])};
+        p.d[i] = Perm{std::fabs(v.d[i])};
+    }
+    p.r = Perm{std::fabs(v.r)};
+    const AllConstants& K = filter_constants;
+    // Static bound first; the permanent (semi-static bound) only when it declines.
     auto sign = [&](double value, FilterConstants c, auto perm_of) {
-        const FSign st = decide_static(value, c);
-        return st != FSign::uncertain ? st : decide(value, perm_of(perms()).v, c);
+        const USign st = decide_static(value, c);
+        return st.is_certain() ? st : decide(value, perm_of(p).v, c);
     };
-
-    const FSign ar = sign(fv.a_r2, K.a_r2, [](const Leaves<Perm>& x) { return pred_a_r2(x); });
-    if (ar == FSign::uncertain) return out;
-    const FSign kr = sign(fv.k_r2, K.k_r2, [](const Leaves<Perm>& x) { return pred_k_r2(x); });
-    if (kr == FSign::uncertain) return out;
-    // Not parallel / antiparallel: some component of S x L certainly nonzero.
-    bool cross_nonzero = false;
-    for (int i = 0; i < 3 && !cross_nonzero; ++i) {
-        const FSign c = sign(fv.cross[i], K.cross, [i](const Leaves<Perm>& x) { return pred_cross(x, i); });
-        cross_nonzero = c == FSign::pos || c == FSign::neg;
-    }
-    if (!cross_nonzero) return out;
-
-    Classification& cls = out.cls;
-    const bool lno = kr == FSign::neg, rin = ar == FSign::neg;
-    if (lno || rin) {
-        if (lno) cls.flags.set(Flag::light_not_outside);
-        if (rin) cls.flags.set(Flag::receiver_inside);
-        cls.status = Status::invalid;
-        out.decided = true;
-        return out;
-    }
-    // Valid, S strictly outside, not parallel.
-    const FSign g = sign(fv.g, K.g, [](const Leaves<Perm>& x) { return pred_g(x); });
-    if (g == FSign::uncertain) return out;
-    if (g == FSign::neg) {
-        const FSign ab = sign(fv.a_b, K.a_b, [](const Leaves<Perm>& x) { return pred_a_b(x); });
-        if (ab != FSign::neg) {  // B > A already means reflects
-            const FSign bk = sign(fv.b_k, K.b_k, [](const Leaves<Perm>& x) { return pred_b_k(x); });
-            if (ab == FSign::pos && bk == FSign::neg) {  // B < A, B < K, G < 0
-                cls.status = Status::shadowed;
-                out.decided = true;
-                return out;
-            }
-            if (bk != FSign::pos) return out;  // B > K means reflects; else undecided
-        }
-    }
-    // Reflects, not grazing.  Pole: needs B < 0 and P = 0.
-    const FSign b = sign(fv.b, K.b, [](const Leaves<Perm>& x) { return pred_b(x); });
-    if (b != FSign::pos) {
-        const FSign pl = sign(fv.pole, K.pole, [](const Leaves<Perm>& x) { return pred_pole(x); });
-        if (pl == FSign::uncertain) return out;
-    }
-    cls.status = Status::reflects;
-    out.decided = true;
-    return out;
+    FilterSigns s;
+    s.a_r2 = sign(fv.a_r2, K.a_r2, [](const Leaves<Perm>& x) { return pred_a_r2(x); });
+    s.k_r2 = sign(fv.k_r2, K.k_r2, [](const Leaves<Perm>& x) { return pred_k_r2(x); });
+    for (int i = 0; i < 3 && !s.cross_nonzero; ++i)
+        s.cross_nonzero = certainly_nonzero(
+            sign(fv.cross[i], K.cross, [i](const Leaves<Perm>& x) { return pred_cross(x, i); }));
+    s.g = sign(fv.g, K.g, [](const Leaves<Perm>& x) { return pred_g(x); });
+    s.a_b = sign(fv.a_b, K.a_b, [](const Leaves<Perm>& x) { return pred_a_b(x); });
+    s.b_k = sign(fv.b_k, K.b_k, [](const Leaves<Perm>& x) { return pred_b_k(x); });
+    s.b = sign(fv.b, K.b, [](const Leaves<Perm>& x) { return pred_b(x); });
+    s.pole = sign(fv.pole, K.pole, [](const Leaves<Perm>& x) { return pred_pole(x); });
+    return decide_classification(q, s);
 }
 
-Classification classify_filtered(const DoubleQuery& q, bool* fell_back, FilterValues* values) {
-    const FilterOutcome f = filter_classify(q, values);
-    if (fell_back) *fell_back = !f.decided;
-    if (f.decided) return f.cls;
-    return classify(to_query(q));
+FilterReason decline_reason(const DoubleQuery& q, const FilterValues& fv) noexcept {
+    if (!fv.ok) return FilterReason::unscalable;
+    if (!(q.radius > 0.0)) return FilterReason::bad_radius;
+    if (q.s == q.l) return FilterReason::receiver_at_light;
+    return FilterReason::uncertain_sign;
 }
 
 }  // namespace alhazen::paths

@@ -29,14 +29,20 @@
 //     (docs/paths.md, "Why the generic solution is a simple root").
 // Anything else (an uncertain sign, R <= 0, a zero or unscalable input
 // difference, S = L, or a degenerate case such as on_sphere / parallel /
-// grazing / pole) is "undecided": callers fall back to exact classification.
+// grazing / pole) is "undecided" (an Uncertain<Classification>, never an
+// answer): classify_filtered, the one call site, then asks the exact
+// classifier and records why (FilterReason).  The table is written once
+// (decide_classification); the static and semi-static stages differ only in
+// how each sign is decided.
 #pragma once
 
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 #include "alhazen/types.hpp"
+#include "core/uncertain.hpp"
 #include "paths/dd.hpp"
 #include "paths/filter_bounds.hpp"
 
@@ -132,24 +138,14 @@ constexpr AllConstants derive_constants() {
 }
 inline constexpr AllConstants filter_constants = derive_constants();
 
-/// Sign of a filtered predicate: -1, 0, +1 are certain; `uncertain` is not.
-enum class FSign : signed char { neg = -1, zero = 0, pos = 1, uncertain = 2 };
-
-/// Returns the certain sign of a value with computed permanent p under
-/// constants c, or uncertain.
-inline FSign decide(double value, double perm, FilterConstants c) {
-    const double bound = c.rel * perm + c.abs;
-    if (value > bound) return FSign::pos;
-    if (-value > bound) return FSign::neg;
-    return FSign::uncertain;
+/// Returns the certain sign of a value with computed permanent perm under
+/// constants c (semi-static bound rel perm + abs), or undecided.
+inline USign decide(double value, double perm, FilterConstants c) noexcept {
+    return sign_beyond(value, c.rel * perm + c.abs);
 }
 
-/// Returns the certain sign of a value by the static bound alone, or uncertain.
-inline FSign decide_static(double value, FilterConstants c) {
-    if (value > c.stat) return FSign::pos;
-    if (-value > c.stat) return FSign::neg;
-    return FSign::uncertain;
-}
+/// Returns the certain sign of a value by the static bound alone, or undecided.
+ALHAZEN_INLINE USign decide_static(double value, FilterConstants c) noexcept { return sign_beyond(value, c.stat); }
 
 /// Builds the scaled leaves of q and sets up to the power of two that
 /// undoes the scaling.  Returns false (filter declines) when a difference is
@@ -190,12 +186,6 @@ ALHAZEN_INLINE bool make_leaves_inline(const DoubleQuery& q, Leaves<double>& v, 
 /// Out-of-line make_leaves_inline (sets *up when given).
 bool make_leaves(const DoubleQuery& q, Leaves<double>& v, double* up = nullptr) noexcept;
 
-/// The outcome of the filter.
-struct FilterOutcome {
-    bool decided = false;
-    Classification cls{};
-};
-
 /// The scaled leaves and the computed (double) values of the predicates the
 /// solvers reuse; valid when ok.  up = 2^k undoes the scaling.
 struct FilterValues {
@@ -207,12 +197,42 @@ struct FilterValues {
     double g = 0, a_b = 0, b_k = 0, pole = 0;
 };
 
-/// The static stage of the filter, branch-light: computes every predicate
-/// value (into fv) and decides with the static bounds alone.  Returns true
-/// when decided (cls then equals the exact classification).
-ALHAZEN_INLINE bool filter_static(const DoubleQuery& q, FilterValues& fv, Classification& cls) noexcept {
+/// The signs the decision needs, each certain or undecided.  cross_nonzero:
+/// some component of S x L is certainly nonzero.
+struct FilterSigns {
+    USign a_r2, k_r2, g, a_b, b_k, b, pole;
+    bool cross_nonzero = false;
+};
+
+/// The decision table (the header's "Decision"), the only one: returns the
+/// classification the signs imply, or undecided.  Branch-light (the static
+/// stage runs on every query).
+ALHAZEN_INLINE Uncertain<Classification> decide_classification(const DoubleQuery& q, const FilterSigns& s) noexcept {
+    const bool ar_p = s.a_r2.is(Sign::positive), ar_n = s.a_r2.is(Sign::negative);
+    const bool kr_p = s.k_r2.is(Sign::positive), kr_n = s.k_r2.is(Sign::negative);
+    const bool s_is_l = (q.s[0] == q.l[0]) && (q.s[1] == q.l[1]) && (q.s[2] == q.l[2]);
+    const bool base = (q.radius > 0.0) && !s_is_l && (ar_p || ar_n) && (kr_p || kr_n) && s.cross_nonzero;
+    const bool invalid = kr_n || ar_n;
+    const bool g_p = s.g.is(Sign::positive), g_n = s.g.is(Sign::negative);
+    const bool ab_p = s.a_b.is(Sign::positive), ab_n = s.a_b.is(Sign::negative);
+    const bool bk_p = s.b_k.is(Sign::positive), bk_n = s.b_k.is(Sign::negative);
+    const bool pole_excluded = s.b.is(Sign::positive) || certainly_nonzero(s.pole);
+    const bool shadow = g_n && ab_p && bk_n;
+    const bool refl = (g_p || (g_n && (ab_n || bk_p))) && pole_excluded;
+    if (!(base && (invalid || shadow || refl))) return Uncertain<Classification>::undecided();
+    Classification cls;
+    cls.status = invalid ? Status::invalid : (shadow ? Status::shadowed : Status::reflects);
+    cls.flags.bits = static_cast<std::uint16_t>((kr_n ? static_cast<unsigned>(Flag::light_not_outside) : 0u) |
+                                                (ar_n ? static_cast<unsigned>(Flag::receiver_inside) : 0u));
+    return Uncertain<Classification>::certain(cls);
+}
+
+/// The static stage: computes every predicate value (into fv) and decides
+/// with the static bounds alone.  Returns the classification when certain
+/// (it then equals the exact classification), else undecided.
+ALHAZEN_INLINE Uncertain<Classification> filter_static(const DoubleQuery& q, FilterValues& fv) noexcept {
     fv.ok = make_leaves_inline(q, fv.v, fv.up);
-    if (!fv.ok) return false;
+    if (!fv.ok) return Uncertain<Classification>::undecided();
     const Leaves<double>& v = fv.v;
     fv.a_r2 = pred_a_r2(v);
     fv.k_r2 = pred_k_r2(v);
@@ -223,38 +243,81 @@ ALHAZEN_INLINE bool filter_static(const DoubleQuery& q, FilterValues& fv, Classi
     fv.b_k = pred_b_k(v);
     fv.pole = pred_pole(v);
     constexpr AllConstants K = filter_constants;
-    const bool ar_p = fv.a_r2 > K.a_r2.stat, ar_n = fv.a_r2 < -K.a_r2.stat;
-    const bool kr_p = fv.k_r2 > K.k_r2.stat, kr_n = fv.k_r2 < -K.k_r2.stat;
-    const bool cross_ok = (std::fabs(fv.cross[0]) > K.cross.stat) || (std::fabs(fv.cross[1]) > K.cross.stat) ||
-                          (std::fabs(fv.cross[2]) > K.cross.stat);
-    const bool s_is_l = (q.s[0] == q.l[0]) && (q.s[1] == q.l[1]) && (q.s[2] == q.l[2]);
-    const bool base = (q.radius > 0.0) && !s_is_l && (ar_p || ar_n) && (kr_p || kr_n) && cross_ok;
-    const bool invalid = kr_n || ar_n;
-    const bool g_p = fv.g > K.g.stat, g_n = fv.g < -K.g.stat;
-    const bool ab_p = fv.a_b > K.a_b.stat, ab_n = fv.a_b < -K.a_b.stat;
-    const bool bk_p = fv.b_k > K.b_k.stat, bk_n = fv.b_k < -K.b_k.stat;
-    const bool b_p = fv.b > K.b.stat, pole_excluded = b_p || (std::fabs(fv.pole) > K.pole.stat);
-    const bool shadow = g_n && ab_p && bk_n;
-    const bool refl = (g_p || (g_n && (ab_n || bk_p))) && pole_excluded;
-    cls.status = invalid ? Status::invalid : (shadow ? Status::shadowed : Status::reflects);
-    cls.flags.bits = static_cast<std::uint16_t>((kr_n ? static_cast<unsigned>(Flag::light_not_outside) : 0u) |
-                                                (ar_n ? static_cast<unsigned>(Flag::receiver_inside) : 0u));
-    return base && (invalid || shadow || refl);
+    FilterSigns s;
+    s.a_r2 = decide_static(fv.a_r2, K.a_r2);
+    s.k_r2 = decide_static(fv.k_r2, K.k_r2);
+    s.cross_nonzero = (std::fabs(fv.cross[0]) > K.cross.stat) || (std::fabs(fv.cross[1]) > K.cross.stat) ||
+                      (std::fabs(fv.cross[2]) > K.cross.stat);
+    s.g = decide_static(fv.g, K.g);
+    s.a_b = decide_static(fv.a_b, K.a_b);
+    s.b_k = decide_static(fv.b_k, K.b_k);
+    s.b = decide_static(fv.b, K.b);
+    s.pole = decide_static(fv.pole, K.pole);
+    return decide_classification(q, s);
 }
 
-/// The semi-static stage (permanent-based bounds) on values filled by
-/// filter_static; decided == false sends the caller to exact arithmetic.
-FilterOutcome filter_semistatic(const DoubleQuery& q, FilterValues& fv) noexcept;
+/// The semi-static stage on values filled by filter_static (every sign by
+/// the static bound, else by the permanent-based bound): returns the
+/// classification when certain, else undecided.  Decides at least every
+/// input filter_static decides, with the same classification.
+Uncertain<Classification> filter_semistatic(const DoubleQuery& q, const FilterValues& fv) noexcept;
 
-/// Returns the classification of q when the double filter decides every
-/// predicate it needs (then it equals classify(to_query(q))), else
-/// decided == false.  When `values` is given it receives the scaled leaves
-/// and predicate values (also when the filter does not decide).
-FilterOutcome filter_classify(const DoubleQuery& q, FilterValues* values = nullptr) noexcept;
+/// Returns the classification of q when the double filter (static, then
+/// semi-static stage) decides every sign it needs (then it equals
+/// classify(to_query(q))), else undecided.  When `values` is given it
+/// receives the scaled leaves and predicate values (also when undecided).
+Uncertain<Classification> filter_classify(const DoubleQuery& q, FilterValues* values = nullptr) noexcept;
 
-/// Returns classify(to_query(q)), using the filter first; sets *fell_back
-/// (when given) to whether exact arithmetic was needed, and fills `values`
-/// as filter_classify does.
-Classification classify_filtered(const DoubleQuery& q, bool* fell_back = nullptr, FilterValues* values = nullptr);
+/// Who answered a filtered classification, and why the filter declined.
+enum class FilterReason : std::uint8_t {
+    static_bound,       ///< decided by the static stage
+    semistatic_bound,   ///< decided by the semi-static stage
+    unscalable,         ///< fallback: a difference not finite, all zero or subnormal, or inexact scaling
+    bad_radius,         ///< fallback: R <= 0
+    receiver_at_light,  ///< fallback: S = L
+    uncertain_sign,     ///< fallback: a needed sign below its error bound (degenerate or near it)
+};
+inline constexpr int filter_reason_count = 6;
+
+/// Returns true when the reason is an exact fallback (not a filter decision).
+constexpr bool is_fallback(FilterReason r) noexcept {
+    return r != FilterReason::static_bound && r != FilterReason::semistatic_bound;
+}
+
+/// Counts of filtered classifications by reason.
+struct FilterStats {
+    std::array<std::uint64_t, filter_reason_count> by_reason{};
+    void add(FilterReason r) noexcept { ++by_reason[static_cast<std::size_t>(r)]; }
+    std::uint64_t count(FilterReason r) const noexcept { return by_reason[static_cast<std::size_t>(r)]; }
+    /// Returns the number of exact fallbacks (every reason but the two bounds).
+    std::uint64_t fallbacks() const noexcept {
+        std::uint64_t n = 0;
+        for (int i = 0; i < filter_reason_count; ++i)
+            if (is_fallback(static_cast<FilterReason>(i))) n += by_reason[static_cast<std::size_t>(i)];
+        return n;
+    }
+};
+
+/// Returns why the filter declined q (fv as left by filter_static); call
+/// only when both stages were undecided.
+FilterReason decline_reason(const DoubleQuery& q, const FilterValues& fv) noexcept;
+
+/// The one filtered call site (in the spirit of CGAL's Filtered_predicate):
+/// returns the exact classification of q, the filter's when it is certain,
+/// else exact() (a callable returning classify(to_query(q))).  Fills fv
+/// (filter_static) for the solvers and, when `why` is given, stores who
+/// answered (FilterReason).  Throws only what exact() throws.
+template <class Exact>
+ALHAZEN_INLINE Classification classify_filtered(const DoubleQuery& q, FilterValues& fv, Exact&& exact,
+                                                FilterReason* why = nullptr) {
+    Uncertain<Classification> r = filter_static(q, fv);
+    FilterReason reason = FilterReason::static_bound;
+    if (!r.is_certain()) {
+        r = filter_semistatic(q, fv);
+        reason = r.is_certain() ? FilterReason::semistatic_bound : decline_reason(q, fv);
+    }
+    if (why) *why = reason;
+    return filtered(r, std::forward<Exact>(exact));
+}
 
 }  // namespace alhazen::paths

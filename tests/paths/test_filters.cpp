@@ -6,8 +6,13 @@
 //     differences) for every predicate on random inputs of every dataset
 //     family, on integer/dyadic grids, and on inputs found by an adversarial
 //     hill-climbing search that maximises error/bound;
-//  3. whenever the filter decides, its classification equals
-//     alhazen::classify (exact), on every dataset family and on random inputs.
+//  3. both stages run on every input (the semi-static one also where the
+//     static one decides) and, whenever a stage decides, its classification
+//     equals alhazen::classify (exact), on every dataset family and on random
+//     inputs; classify_filtered (the one call site) always returns the exact
+//     classification and names who answered; a coverage floor on the random
+//     inputs (each stage decides at least a documented fraction);
+//  4. Uncertain<T> cannot be taken for an answer (no implicit conversions).
 #define BOOST_TEST_MODULE paths_filters
 #include <boost/test/unit_test.hpp>
 
@@ -17,6 +22,7 @@
 #include <cstdio>
 #include <functional>
 #include <random>
+#include <type_traits>
 
 #include "alhazen/alhazen.hpp"
 #include "datasets/families.hpp"
@@ -250,39 +256,119 @@ BOOST_AUTO_TEST_CASE(adversarial_search_stays_within_bounds) {
     BOOST_TEST(worst <= 1.0);
 }
 
-BOOST_AUTO_TEST_CASE(decided_classification_equals_exact) {
+namespace {
+
+bool same(const Classification& a, const Classification& b) {
+    return a.status == b.status && a.flags.bits == b.flags.bits;
+}
+
+// Decisions of both stages on one input, each checked against the exact
+// classification: filter_semistatic runs on every input (not only where
+// filter_static declines), must decide whatever filter_static decides, with
+// the same answer; classify_filtered (the one call site) always returns the
+// exact classification and names who answered.
+struct StageCounts {
+    long inputs = 0, by_static = 0, by_semistatic = 0;
+    FilterStats reasons;
+};
+
+void check_stages(const DoubleQuery& q, StageCounts& c) {
+    const Classification ex = classify(to_query(q));
+    FilterValues fv;
+    const Uncertain<Classification> st = filter_static(q, fv);
+    const Uncertain<Classification> ss = filter_semistatic(q, fv);
+    ++c.inputs;
+    if (st.is_certain()) {
+        ++c.by_static;
+        BOOST_TEST(same(st.get_certain(), ex));
+        BOOST_TEST(ss.is_certain(), "the semi-static stage declined an input the static stage decided");
+        if (ss.is_certain()) BOOST_TEST(same(ss.get_certain(), st.get_certain()));
+    }
+    if (ss.is_certain()) {
+        ++c.by_semistatic;
+        BOOST_TEST(same(ss.get_certain(), ex));
+    }
+    const Uncertain<Classification> both = filter_classify(q);
+    BOOST_TEST(both.is_certain() == ss.is_certain());
+    FilterValues fv2;
+    FilterReason why = FilterReason::uncertain_sign;
+    bool exact_called = false;
+    const Classification fc = classify_filtered(q, fv2, [&] { exact_called = true; return ex; }, &why);
+    BOOST_TEST(same(fc, ex));
+    BOOST_TEST(exact_called == is_fallback(why));
+    BOOST_TEST((why == FilterReason::static_bound) == st.is_certain());
+    BOOST_TEST((why == FilterReason::semistatic_bound) == (!st.is_certain() && ss.is_certain()));
+    c.reasons.add(why);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(both_stages_agree_with_exact_on_every_input) {
     const std::uint64_t seed = alhazen_test::test_seed("decided_classification_equals_exact", 0xc1a55);
     const long per_family = alhazen_test::iterations(200);
-    long decided_total = 0, total = 0;
+    StageCounts fam;
     for (datasets::Family f : datasets::all_families()) {
-        long decided = 0;
+        StageCounts one;
         for (long i = 0; i < per_family; ++i) {
-            const DoubleQuery q = datasets::make_case(f, seed, static_cast<std::uint64_t>(i));
-            const FilterOutcome fo = filter_classify(q);
-            const Classification ex = classify(to_query(q));
-            ++total;
-            if (!fo.decided) continue;
-            ++decided;
             BOOST_TEST_CONTEXT(datasets::family_name(f) << " #" << i) {
-                BOOST_TEST(static_cast<int>(fo.cls.status) == static_cast<int>(ex.status));
-                BOOST_TEST(fo.cls.flags.bits == ex.flags.bits);
+                check_stages(datasets::make_case(f, seed, static_cast<std::uint64_t>(i)), one);
             }
         }
-        decided_total += decided;
-        std::printf("  %-22s filter decided %4ld / %ld\n", datasets::family_name(f), decided, per_family);
+        std::printf("  %-22s static decided %4ld, semi-static %4ld / %ld\n", datasets::family_name(f),
+                    one.by_static, one.by_semistatic, one.inputs);
+        fam.inputs += one.inputs;
+        fam.by_static += one.by_static;
+        fam.by_semistatic += one.by_semistatic;
     }
     std::mt19937_64 g(seed);
     const long n = alhazen_test::iterations(3000);
-    long rd = 0;
-    for (long i = 0; i < n; ++i) {
-        const DoubleQuery q = random_query(g);
-        const FilterOutcome fo = filter_classify(q);
-        if (!fo.decided) continue;
-        ++rd;
-        const Classification ex = classify(to_query(q));
-        BOOST_TEST(static_cast<int>(fo.cls.status) == static_cast<int>(ex.status));
-        BOOST_TEST(fo.cls.flags.bits == ex.flags.bits);
-    }
-    std::printf("filter decided %ld of %ld family cases and %ld of %ld random cases\n", decided_total, total, rd, n);
-    BOOST_TEST(decided_total > total / 3);
+    StageCounts rnd;
+    for (long i = 0; i < n; ++i) check_stages(random_query(g), rnd);
+    std::printf("families: static %ld, semi-static %ld of %ld; random: static %ld, semi-static %ld of %ld\n",
+                fam.by_static, fam.by_semistatic, fam.inputs, rnd.by_static, rnd.by_semistatic, rnd.inputs);
+    std::printf("random fallbacks by reason: unscalable %llu, bad_radius %llu, receiver_at_light %llu, "
+                "uncertain_sign %llu\n",
+                static_cast<unsigned long long>(rnd.reasons.count(FilterReason::unscalable)),
+                static_cast<unsigned long long>(rnd.reasons.count(FilterReason::bad_radius)),
+                static_cast<unsigned long long>(rnd.reasons.count(FilterReason::receiver_at_light)),
+                static_cast<unsigned long long>(rnd.reasons.count(FilterReason::uncertain_sign)));
+    BOOST_TEST(fam.by_semistatic > fam.inputs / 3);
+    // Coverage floor on the random inputs (docs/paths.md, "Filtered
+    // classification"): a quarter of them are on a small integer grid, where
+    // exact degeneracies (on the sphere, parallel, grazing, S = L) are common
+    // and must fall back; the other three kinds are generic.  Measured (3000
+    // inputs, default seed and seeds 1-3): static 2837-2871 (95%), semi-static
+    // 2915-2933 (97%).  Floors: the static stage decides at least 85% and the
+    // semi-static stage at least 92% of the random inputs, and the
+    // semi-static stage decides strictly more than the static one (it exists
+    // for the cancelling kind).
+    BOOST_TEST(rnd.by_static >= rnd.inputs * 85 / 100);
+    BOOST_TEST(rnd.by_semistatic >= rnd.inputs * 92 / 100);
+    BOOST_TEST(rnd.by_semistatic > rnd.by_static);
+    BOOST_TEST(rnd.reasons.fallbacks() == static_cast<std::uint64_t>(rnd.inputs - rnd.by_semistatic));
+}
+
+BOOST_AUTO_TEST_CASE(uncertain_is_never_an_answer) {
+    // No implicit conversion from an undecided-or-certain value to the value.
+    static_assert(!std::is_convertible<Uncertain<Classification>, Classification>::value, "");
+    static_assert(!std::is_convertible<USign, Sign>::value, "");
+    static_assert(!std::is_convertible<USign, int>::value, "");
+    static_assert(!std::is_convertible<USign, bool>::value, "");
+    static_assert(!std::is_convertible<Sign, USign>::value, "construction is explicit (USign::certain)");
+    constexpr USign u = USign::undecided();
+    static_assert(!u.is_certain() && !u.is(Sign::zero) && !u.is(Sign::positive) && !u.is(Sign::negative), "");
+    constexpr USign z = USign::certain(Sign::zero);
+    static_assert(z.is_certain() && z.get_certain() == Sign::zero && z.is(Sign::zero) && !certainly_nonzero(z), "");
+    // sign_beyond: strict, and a NaN is undecided.
+    BOOST_TEST(sign_beyond(1.0, 0.5).is(Sign::positive));
+    BOOST_TEST(sign_beyond(-1.0, 0.5).is(Sign::negative));
+    BOOST_TEST(!sign_beyond(0.5, 0.5).is_certain());
+    BOOST_TEST(!sign_beyond(-0.5, 0.5).is_certain());
+    BOOST_TEST(!sign_beyond(std::nan(""), 0.0).is_certain());
+    // filtered(): the exact callable runs only when undecided.
+    int calls = 0;
+    BOOST_TEST(filtered(Uncertain<int>::certain(7), [&] { ++calls; return 1; }) == 7);
+    BOOST_TEST(calls == 0);
+    BOOST_TEST(filtered(Uncertain<int>::undecided(), [&] { ++calls; return 1; }) == 1);
+    BOOST_TEST(calls == 1);
 }

@@ -123,11 +123,11 @@ void iv_sqrt(Ival& r, const Ival& a) {
     mpfr_sqrt(r.hi, a.hi, MPFR_RNDU);
 }
 
-int iv_sign(const Ival& x) {
-    if (mpfr_sgn(x.lo) > 0) return 1;
-    if (mpfr_sgn(x.hi) < 0) return -1;
-    if (mpfr_zero_p(x.lo) && mpfr_zero_p(x.hi)) return 0;
-    return 2;
+USign iv_sign(const Ival& x) {
+    if (mpfr_sgn(x.lo) > 0) return USign::certain(Sign::positive);
+    if (mpfr_sgn(x.hi) < 0) return USign::certain(Sign::negative);
+    if (mpfr_zero_p(x.lo) && mpfr_zero_p(x.hi)) return USign::certain(Sign::zero);
+    return USign::undecided();
 }
 
 template <class P>

@@ -13,6 +13,7 @@
 #include <mpfr.h>
 
 #include "core/quartic.hpp"
+#include "core/uncertain.hpp"
 
 namespace alhazen::core {
 
@@ -55,9 +56,10 @@ void iv_intersect(Ival& r, const Ival& a, const Ival& b);
 /// Square root of an interval with lo >= 0 (a negative lo is clamped to 0
 /// only when the caller knows the exact value is >= 0).
 void iv_sqrt(Ival& r, const Ival& a);
-/// Returns +1 / -1 when the interval is strictly positive / negative, 0
-/// when it is the point 0, and 2 when undecided.
-int iv_sign(const Ival& x);
+/// Returns the certain sign when the interval is strictly positive /
+/// negative (Sign::positive / negative) or the point 0 (Sign::zero), and
+/// undecided otherwise (uncertain.hpp: the one sign convention).
+USign iv_sign(const Ival& x);
 /// Encloses p(y) for y in the interval, by Horner's rule.
 void iv_eval(Ival& r, const QPoly& p, const Ival& y);
 void iv_eval(Ival& r, const ZPoly& p, const Ival& y);

@@ -243,15 +243,16 @@ bool selection_holds_on(RootBracket& b, const SelectionPolys& sp) {
         Ival y(prec), t(prec);
         iv_set(y, b.lo, b.hi);
         iv_eval(t, sp.den, y);
-        const int sd = iv_sign(t);
-        if (sd != 1 && sd != -1) continue;
+        const USign usd = iv_sign(t);
+        if (!certainly_nonzero(usd)) continue;
+        const Sign sd = usd.get_certain();
         bool undecided = false, fails = false;
         for (const ZPoly* p : {&sp.xnum, &sp.u, &sp.w}) {
             iv_eval(t, *p, y);
-            const int s = iv_sign(t);
-            if (s != 1 && s != -1)
+            const USign s = iv_sign(t);
+            if (!certainly_nonzero(s))
                 undecided = true;
-            else if (s != sd)
+            else if (!s.is(sd))
                 fails = true;
         }
         if (fails) return false;

@@ -6,6 +6,8 @@
 #include <climits>
 #include <stdexcept>
 
+#include "core/modular.hpp"
+
 namespace alhazen::core {
 
 namespace {
@@ -150,28 +152,6 @@ bool newton_refine(RootBracket& b, long k) {
     return ok;
 }
 
-// Primes for the modular rational-root filter.
-constexpr unsigned long small_primes[] = {5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79, 83, 89, 97, 101, 103, 107, 109, 113, 127, 131};
-
-// Returns true when f certainly has no rational root: for a prime p not
-// dividing lc(f), a rational root P/Q (Q | lc(f)) gives a root mod p.
-bool no_rational_root_mod(const ZPoly& f) {
-    for (unsigned long p : small_primes) {
-        unsigned long c[8];
-        if (f.size() > 8) return false;
-        for (std::size_t i = 0; i < f.size(); ++i) c[i] = mpz_fdiv_ui(f[i].get_mpz_t(), p);
-        if (c[f.size() - 1] == 0) continue;
-        bool has_root = false;
-        for (unsigned long t = 0; t < p && !has_root; ++t) {
-            unsigned long acc = c[f.size() - 1];
-            for (std::size_t i = f.size() - 1; i-- > 0;) acc = (acc * t + c[i]) % p;
-            has_root = acc == 0;
-        }
-        if (!has_root) return true;
-    }
-    return false;
-}
-
 }  // namespace
 
 mpq_class dyadic_q(const mpz_class& m, long e) {
@@ -247,8 +227,8 @@ int sign_at_root(RootBracket& b, const QPoly& h0) {
         Ival y(p), r(p);
         iv_set(y, b.lo, b.hi);
         iv_eval(r, h, y);
-        int s = iv_sign(r);
-        if (s == 1 || s == -1) return s;
+        const USign s = iv_sign(r);
+        if (certainly_nonzero(s)) return sign_value(s.get_certain());
         if (!gcd_done && round >= 1) {
             gcd_done = true;
             QPoly g = gcd(to_qpoly(b.f), h);

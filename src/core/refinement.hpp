@@ -19,7 +19,7 @@
 // Rationality: a rational root p/q of the primitive f has q | lc(f), so
 // y* rational <=> lc(f) y* is an integer; with a bracket of width
 // < 1/|lc(f)| at most one integer k lies in lc(f) [lo, hi], and y* = k/lc(f)
-// iff f(k/lc(f)) = 0 (decided exactly).  A modular filter (f has no root
+// iff f(k/lc(f)) = 0 (decided exactly).  A modular filter (modular.hpp; f has no root
 // modulo a small prime not dividing lc(f) => no rational root) usually
 // decides first without refining.
 // Approximating roots in double: root_approx.hpp; certified isolation from

@@ -18,6 +18,7 @@
 #include "cli/app.hpp"
 #include "cli/command.hpp"
 #include "datasets/generate.hpp"
+#include "datasets/manifest.hpp"
 #include "formats/output_file.hpp"
 
 namespace alhazen::cli {

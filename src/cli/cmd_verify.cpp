@@ -111,39 +111,14 @@ std::function<std::string(const std::string&)> real_option(const std::string& na
     };
 }
 
-// `verify --check-manifest M [DATA]`: recomputes bytes, records (non-blank
-// lines, minus the CSV header of shard 1) and the FNV-1a 64 of DATA.
-int check_manifest(const App& app, const std::string& manifest, std::string data) {
-    std::string text, err;
-    if (!datasets::read_small_file(manifest, datasets::manifest_size_limit, text, err))
-        return app.fail("manifest: " + err, exit_usage);
-    datasets::ManifestInfo m;
-    if (!datasets::parse_manifest(text, m, err)) return app.fail("manifest '" + manifest + "': " + err, exit_usage);
-    if (data.empty()) {
-        if (m.data_file.empty()) return app.fail("the manifest names no data file; give DATA", exit_usage);
-        // The data file sits next to its manifest: the manifest's directory + data_file's base name.
-        const std::string& df = m.data_file;
-        std::string base = df.rfind('/') == std::string::npos ? df : df.substr(df.rfind('/') + 1);
-        data = (manifest.find('/') == std::string::npos ? "" : manifest.substr(0, manifest.rfind('/') + 1)) + base;
-    }
-    datasets::DataFacts facts;
-    if (!datasets::compute_data_facts(data, m.format, m.shard_k, facts, err)) return app.fail(err, exit_usage);
-    bool ok = true;
-    std::string out;
-    auto check = [&](const char* what, const std::string& want, const std::string& got) {
-        bool same = want == got;
-        char buf[256];
-        std::snprintf(buf, sizeof buf, "%-9s manifest %-20s file %-20s %s\n", what, want.c_str(), got.c_str(),
-                      same ? "ok" : "MISMATCH");
-        out += buf;
-        ok = ok && same;
-    };
-    check("bytes", std::to_string(m.bytes), std::to_string(facts.bytes));
-    check("records", std::to_string(m.records), std::to_string(facts.records));
-    check("checksum", m.checksum_value, facts.checksum);
-    out += std::string("result: ") + (ok ? "PASS" : "FAIL") + "\n";
-    if (!write_stdout(out)) return app.fail("cannot write to standard output");
-    return ok ? exit_ok : exit_failure;
+// `verify --check-manifest M [DATA]` (datasets::check_manifest): the report
+// on standard output; exit 0 on PASS, 1 on a mismatch, 2 when unusable.
+int check_manifest(const App& app, const std::string& manifest, const std::string& data) {
+    std::string report, err;
+    const datasets::ManifestVerdict v = datasets::check_manifest(manifest, data, report, err);
+    if (v == datasets::ManifestVerdict::unusable) return app.fail(err, exit_usage);
+    if (!write_stdout(report)) return app.fail("cannot write to standard output");
+    return v == datasets::ManifestVerdict::pass ? exit_ok : exit_failure;
 }
 
 std::string json_program(const std::string& cmd, const datasets::ProgramRun& run,

@@ -7,13 +7,12 @@
 // error records, -0.0 inputs (written "-0x0p+0", read back as -0.0).
 #include "datasets/dataset_record.hpp"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
+#include <cctype>
 
 #include "datasets/json_read.hpp"
 #include "formats/record_reader.hpp"
 #include "formats/json_writer.hpp"
+#include "formats/csv_reader.hpp"
 #include "formats/csv_writer.hpp"
 
 namespace alhazen::datasets {
@@ -133,12 +132,18 @@ bool parse_flags(const std::vector<std::string>& names, Flags& out, std::string&
 }  // namespace
 
 bool parse_double_text(std::string_view text, double& out) {
+    // strtod's accepted set, read by the one number parser: leading blanks
+    // skipped, no rational p/q, at most 1000 characters; the sign of a zero
+    // is kept ("-0x0p+0" and "-1e-400" are -0.0), parse_number drops it.
     if (text.empty() || text.size() > 1000) return false;
-    std::string s(text);
-    char* end = nullptr;
-    errno = 0;
-    double v = std::strtod(s.c_str(), &end);
-    if (end != s.c_str() + s.size() || !std::isfinite(v)) return false;
+    std::size_t b = 0;
+    while (b < text.size() && std::isspace(static_cast<unsigned char>(text[b]))) ++b;
+    std::string_view t = text.substr(b);
+    if (t.find('/') != std::string_view::npos) return false;
+    const NumberParse p = parse_number(t, NumberMode::binary64);
+    if (!p.ok) return false;
+    double v = p.value.as_double();
+    if (v == 0.0 && !t.empty() && t.front() == '-') v = -0.0;
     out = v;
     return true;
 }
@@ -238,38 +243,9 @@ bool parse_record_jsonl(std::string_view line, DatasetRecord& out, std::string& 
     return true;
 }
 
-bool split_csv_line(std::string_view line, std::vector<std::string>& cells) {
-    cells.clear();
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    std::string cell;
-    bool quoted = false, in_quotes = false;
-    for (std::size_t i = 0; i <= line.size(); ++i) {
-        if (i == line.size()) {
-            if (in_quotes) return false;
-            cells.push_back(std::move(cell));
-            break;
-        }
-        char c = line[i];
-        if (in_quotes) {
-            if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cell.push_back('"'), ++i;
-            else if (c == '"') in_quotes = false;
-            else cell.push_back(c);
-        } else if (c == '"' && cell.empty() && !quoted) {
-            in_quotes = quoted = true;
-        } else if (c == ',') {
-            cells.push_back(std::move(cell));
-            cell.clear();
-            quoted = false;
-        } else {
-            cell.push_back(c);
-        }
-    }
-    return true;
-}
-
 bool CsvRecordParser::header(std::string_view line, std::string& error) {
     std::vector<std::string> cells;
-    if (!split_csv_line(line, cells)) return error = "malformed CSV header", false;
+    if (!formats::split_csv_line(line, cells)) return error = "malformed CSV header", false;
     const auto& want = dataset_csv_columns();
     col_.assign(want.size(), -1);
     for (std::size_t i = 0; i < cells.size(); ++i)
@@ -288,7 +264,7 @@ bool CsvRecordParser::parse(std::string_view line, DatasetRecord& out, std::stri
     // No accepted header yet (a malformed one leaves col_ empty): no column
     // can be found, and col_ must not be indexed.
     if (col_.size() != names.size()) return error = "no valid CSV header before this row", false;
-    if (!split_csv_line(line, cells)) return error = "unterminated quote", false;
+    if (!formats::split_csv_line(line, cells)) return error = "unterminated quote", false;
     auto cell = [&](const char* name) -> std::string {
         for (std::size_t j = 0; j < names.size(); ++j)
             if (names[j] == name) return col_[j] >= 0 && static_cast<std::size_t>(col_[j]) < cells.size() ? cells[col_[j]] : "";

@@ -86,13 +86,11 @@ private:
     std::vector<int> col_;  // position of each dataset column, -1 when absent
 };
 
-/// Splits one RFC 4180 CSV line into cells (quoted cells unquoted); false on
-/// an unterminated quote.
-bool split_csv_line(std::string_view line, std::vector<std::string>& cells);
-
-/// Parses a C99 hex float or decimal into the double it denotes (correctly
-/// rounded by strtod; exact for the hex floats written here); false when the
-/// whole text is not a finite number.
+/// Returns true and in `out` the double a number string of a dataset
+/// denotes (a C99 hex float or a decimal, correctly rounded by
+/// parse_number in NumberMode::binary64, the same value as strtod; exact
+/// for the hex floats written here; the sign of a zero kept); false when
+/// the whole text is not a finite number of that form.
 bool parse_double_text(std::string_view text, double& out);
 
 }  // namespace alhazen::datasets

@@ -80,9 +80,4 @@ GenerateSummary generate(const GenerateOptions& opt, std::FILE* out, const Progr
 inline constexpr std::uint64_t fnv1a_init = 0xcbf29ce484222325ULL;
 std::uint64_t fnv1a_update(std::uint64_t h, const char* data, std::size_t n) noexcept;
 
-/// Returns the manifest JSON (one object, pretty-printed, trailing newline)
-/// describing a run: schema, tool version, format, seed, count, bits, path,
-/// shard, families with counts, bytes, checksum, certified-path counters.
-std::string manifest_json(const GenerateOptions& opt, const GenerateSummary& s, const std::string& data_file);
-
 }  // namespace alhazen::datasets

@@ -9,7 +9,8 @@
 // The checking side (manifest.hpp): parse_manifest validates the fields
 // --check-manifest uses (schema, format, shard.k, bytes, records, checksum
 // algorithm and value); files are opened only after stat says what they
-// are (a directory or a device is refused before any read).
+// are (a directory or a device is refused before any read);
+// check_manifest compares and writes the report.
 #include "datasets/manifest.hpp"
 
 #include <fcntl.h>
@@ -223,6 +224,37 @@ std::string manifest_json(const GenerateOptions& opt, const GenerateSummary& s, 
          ", \"non_double_inputs\": " + u(s.stats.non_double_inputs) + "}\n";
     j += "}\n";
     return j;
+}
+
+ManifestVerdict check_manifest(const std::string& manifest, std::string data, std::string& report, std::string& error) {
+    std::string text, err;
+    if (!read_small_file(manifest, manifest_size_limit, text, err)) return error = "manifest: " + err, ManifestVerdict::unusable;
+    ManifestInfo m;
+    if (!parse_manifest(text, m, err)) return error = "manifest '" + manifest + "': " + err, ManifestVerdict::unusable;
+    if (data.empty()) {
+        if (m.data_file.empty()) return error = "the manifest names no data file; give DATA", ManifestVerdict::unusable;
+        // The data file sits next to its manifest: the manifest's directory + data_file's base name.
+        const std::string& df = m.data_file;
+        std::string base = df.rfind('/') == std::string::npos ? df : df.substr(df.rfind('/') + 1);
+        data = (manifest.find('/') == std::string::npos ? "" : manifest.substr(0, manifest.rfind('/') + 1)) + base;
+    }
+    DataFacts facts;
+    if (!compute_data_facts(data, m.format, m.shard_k, facts, err)) return error = err, ManifestVerdict::unusable;
+    bool ok = true;
+    report.clear();
+    auto check = [&](const char* what, const std::string& want, const std::string& got) {
+        bool same = want == got;
+        char buf[256];
+        std::snprintf(buf, sizeof buf, "%-9s manifest %-20s file %-20s %s\n", what, want.c_str(), got.c_str(),
+                      same ? "ok" : "MISMATCH");
+        report += buf;
+        ok = ok && same;
+    };
+    check("bytes", std::to_string(m.bytes), std::to_string(facts.bytes));
+    check("records", std::to_string(m.records), std::to_string(facts.records));
+    check("checksum", m.checksum_value, facts.checksum);
+    report += std::string("result: ") + (ok ? "PASS" : "FAIL") + "\n";
+    return ok ? ManifestVerdict::pass : ManifestVerdict::mismatch;
 }
 
 }  // namespace alhazen::datasets

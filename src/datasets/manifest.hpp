@@ -1,7 +1,8 @@
-// The checking side of the dataset manifest (docs/datasets.md, "Manifest";
-// the writer, manifest_json(), is declared in generate.hpp): reading a
-// manifest, and recomputing a data file's bytes, record count and checksum
-// for `alhazen verify --check-manifest`.
+// The dataset manifest (docs/datasets.md, "Manifest"), both sides in one
+// room: writing it for `alhazen generate` (manifest_json) and checking a
+// data file against it for `alhazen verify --check-manifest`
+// (check_manifest: reading the manifest, recomputing the data file's bytes,
+// record count and checksum, and the report).
 // Degenerate cases: a manifest that is not a regular file (a directory, a
 // device, a FIFO) or is longer than manifest_size_limit, malformed JSON, an
 // unknown schema version (only dataset_schema_version is accepted), an
@@ -14,7 +15,14 @@
 #include <string>
 #include <string_view>
 
+#include "datasets/generate.hpp"
+
 namespace alhazen::datasets {
+
+/// Returns the manifest JSON (one object, pretty-printed, trailing newline)
+/// describing a run: schema, tool version, format, seed, count, bits, path,
+/// shard, families with counts, bytes, checksum, certified-path counters.
+std::string manifest_json(const GenerateOptions& opt, const GenerateSummary& s, const std::string& data_file);
 
 /// The longest manifest read, in bytes.
 inline constexpr std::size_t manifest_size_limit = std::size_t{16} << 20;
@@ -55,5 +63,20 @@ struct DataFacts {
 /// `shard_k` (in bounded memory); false with `error` naming the path.
 bool compute_data_facts(const std::string& path, const std::string& format, std::uint64_t shard_k, DataFacts& out,
                         std::string& error);
+
+/// The verdict of check_manifest.
+enum class ManifestVerdict {
+    pass,      ///< bytes, records and checksum all match
+    mismatch,  ///< the data file differs from its manifest (the report says where)
+    unusable   ///< the manifest or the data file could not be read or checked (see error)
+};
+
+/// Returns the verdict of checking data file `data` (when empty: the
+/// manifest's data_file, taken from the manifest's directory) against the
+/// manifest file `manifest`; for pass and mismatch `report` holds the three
+/// lines "bytes|records|checksum  manifest X  file Y  ok|MISMATCH" and
+/// "result: PASS|FAIL"; for unusable `error` is the whole message, naming
+/// the file and the reason.
+ManifestVerdict check_manifest(const std::string& manifest, std::string data, std::string& report, std::string& error);
 
 }  // namespace alhazen::datasets

@@ -16,6 +16,7 @@
 #include "alhazen/alhazen.hpp"
 #include "datasets/fast_format.hpp"
 #include "datasets/json_read.hpp"
+#include "formats/csv_reader.hpp"
 #include "formats/json_writer.hpp"
 
 namespace alhazen::datasets {
@@ -129,7 +130,7 @@ bool DatasetReader::next(DatasetRecord& rec, std::string& line, bool& ok, std::s
             started_ = true;
             if (line.rfind("schema,", 0) == 0) {
                 csv_ = true;
-                split_csv_line(line, header_);
+                formats::split_csv_line(line, header_);
                 if (!csv_parser_.header(line, error)) {
                     error = where + ": " + error;
                     ok = false;
@@ -148,7 +149,7 @@ bool DatasetReader::next(DatasetRecord& rec, std::string& line, bool& ok, std::s
 std::string DatasetReader::record_json(const std::string& line) const {
     if (!csv_) return line;  // a JSON object: parse_record_jsonl accepted it
     std::vector<std::string> cells;
-    split_csv_line(line, cells);
+    formats::split_csv_line(line, cells);
     std::string o = "{";
     for (std::size_t i = 0; i < cells.size() && i < header_.size(); ++i) {
         if (cells[i].empty()) continue;

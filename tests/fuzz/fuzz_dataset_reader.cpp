@@ -1,6 +1,6 @@
 // libFuzzer target: the dataset reader of `verify` and `plot --dataset`
 // (src/datasets/verify_io.* DatasetReader over LineReader, and
-// dataset_record.* parse_record_jsonl / CsvRecordParser / split_csv_line /
+// dataset_record.* parse_record_jsonl / CsvRecordParser, formats::split_csv_line,
 // parse_double_text, json_read.*).  Degenerate inputs are the point:
 // arbitrary bytes, huge lines, NUL, CSV with and without a header.
 // Oracles (none uses the reader's own answer as its expectation):

@@ -1,19 +1,12 @@
 // Allocation-free record writer; see fast_format.hpp for the contract and
-// the byte-equality argument.  Hex form: a binary64 with biased exponent e
-// and fraction f (52 bits) is 1.f * 2^(e-1023) when e > 0 (printed
-// "0x1.<f>p<e-1023>"), 0.f * 2^-1022 when e = 0 and f != 0 (printed
-// "0x0.<f>p-1022"), and zero when both vanish; the 13 hex digits of f are
-// printed without trailing zeros, and without the '.' when none remain.
+// the byte-equality argument (number texts: core/number_text.hpp).
 #include "datasets/fast_format.hpp"
 
 #include <charconv>
-#include <cstring>
 
 namespace alhazen::datasets {
 
 namespace {
-
-constexpr char hexdigits[] = "0123456789abcdef";
 
 char* put(char* p, const char* s) noexcept {
     while (*s) *p++ = *s++;
@@ -21,12 +14,6 @@ char* put(char* p, const char* s) noexcept {
 }
 
 char* put_uint(char* p, std::uint64_t v) noexcept { return std::to_chars(p, p + 24, v).ptr; }
-
-// Writes the text of a non-finite value (biased exponent 0x7FF) of bits `bits`.
-char* write_nonfinite(char* p, std::uint64_t bits) noexcept {
-    if ((bits & ((std::uint64_t{1} << 52) - 1)) != 0) return put(p, "NaN");
-    return put(p, (bits >> 63) ? "-Infinity" : "Infinity");
-}
 
 // Appends a text that needs no escaping, quoted; false when it needs escaping.
 bool quoted(std::string& out, std::string_view s) {
@@ -62,36 +49,6 @@ char* dec3(char* p, const std::array<double, 3>& v) {
 }
 
 }  // namespace
-
-char* write_hex_double(char* p, double d) noexcept {
-    std::uint64_t bits;
-    std::memcpy(&bits, &d, sizeof bits);
-    const int e = static_cast<int>((bits >> 52) & 0x7FF);
-    if (e == 0x7FF) return write_nonfinite(p, bits);
-    if (bits >> 63) *p++ = '-';
-    std::uint64_t f = bits & ((std::uint64_t{1} << 52) - 1);
-    *p++ = '0';
-    *p++ = 'x';
-    if (e == 0 && f == 0) return put(p, "0p+0");
-    *p++ = e == 0 ? '0' : '1';
-    if (f != 0) {
-        *p++ = '.';
-        int digits = 13;
-        while ((f & 0xF) == 0) f >>= 4, --digits;
-        for (int i = digits - 1; i >= 0; --i) *p++ = hexdigits[(f >> (4 * i)) & 0xF];
-    }
-    int x = e == 0 ? -1022 : e - 1023;
-    *p++ = 'p';
-    *p++ = x < 0 ? '-' : '+';
-    return put_uint(p, static_cast<std::uint64_t>(x < 0 ? -x : x));
-}
-
-char* write_shortest_decimal(char* p, double d) noexcept {
-    std::uint64_t bits;
-    std::memcpy(&bits, &d, sizeof bits);
-    if (((bits >> 52) & 0x7FF) == 0x7FF) return write_nonfinite(p, bits);
-    return std::to_chars(p, p + 32, d).ptr;
-}
 
 bool json_plain(std::string_view s) noexcept {
     for (char c : s) {

@@ -15,33 +15,17 @@
 // Number(), Java's Double.parseDouble and pandas all read it as +-inf;
 // docs/cli.md, "Infinities"), never "0x1p+1024" or "inf"; the enclosure
 // keeps its finite exact endpoints.  NaN (never an output) is "NaN".
-#include <charconv>
-#include <cmath>
 #include <cstdio>
-#include <stdexcept>
-#include <system_error>
 
+#include "core/number_text.hpp"
 #include "formats/json_writer.hpp"
 
 namespace alhazen::formats {
 
-std::string hex_double(double d) {
-    if (std::isinf(d)) return d > 0 ? "Infinity" : "-Infinity";
-    if (std::isnan(d)) return "NaN";
-    char buf[64];
-    int n = std::snprintf(buf, sizeof buf, "%a", d);
-    if (n <= 0 || static_cast<std::size_t>(n) >= sizeof buf) throw std::runtime_error("hex_double: snprintf failed");
-    return std::string(buf, static_cast<std::size_t>(n));
-}
+// The number texts of the one module (core/number_text.hpp).
+std::string hex_double(double d) { return core::hex_double(d); }
 
-std::string shortest_decimal(double d) {
-    if (std::isinf(d)) return d > 0 ? "Infinity" : "-Infinity";
-    if (std::isnan(d)) return "NaN";
-    char buf[64];
-    auto res = std::to_chars(buf, buf + sizeof buf, d);
-    if (res.ec != std::errc()) throw std::runtime_error("shortest_decimal: to_chars failed");
-    return std::string(buf, res.ptr);
-}
+std::string shortest_decimal(double d) { return core::shortest_decimal(d); }
 
 namespace {
 

@@ -23,7 +23,7 @@
 // is C_i exactly; the exact path then reports it as an exact point, and so
 // does this path (its text is the canonical rational of C_i).
 // Enclosure text: endpoints rounded outward to the grid 2^-(bits+3) and
-// printed exactly (hexfloat.hpp); 2r <= 2^-(bits+1) guarantees width <= 2^-bits.
+// printed exactly (core::hex_dyadic, core/number_text.hpp: MPFR's "%Ra" form); 2r <= 2^-(bits+1) guarantees width <= 2^-bits.
 #include <gmpxx.h>
 
 #include <cmath>
@@ -34,9 +34,9 @@
 
 #include "alhazen/alhazen.hpp"
 #include "core/exact_number.hpp"
+#include "core/number_text.hpp"
 #include "paths/filters.hpp"
 #include "paths/fma_dispatch.hpp"
-#include "paths/hexfloat.hpp"
 #include "paths/kernel.hpp"
 #include "paths/krawczyk.hpp"
 #include "paths/paths_internal.hpp"
@@ -46,6 +46,8 @@ namespace alhazen {
 namespace paths {
 
 namespace {
+
+using core::i128;
 
 /// The largest bits the double-double certificate serves.
 constexpr int certified_max_bits = 100;
@@ -85,8 +87,8 @@ bool endpoints(const DI& v, int g, std::string& lo, std::string& hi) {
     if (!(std::fabs(H) < 0x1p125) || !(Rd < 0x1p60)) return false;
     const i128 klo = floor_sum_lower(H, Lo, -Rd);
     const i128 khi = -floor_sum_lower(-H, -Lo, -Rd);
-    lo = hex_dyadic(klo, g);
-    hi = hex_dyadic(khi, g);
+    lo = core::hex_dyadic(klo, g);
+    hi = core::hex_dyadic(khi, g);
     return true;
 }
 

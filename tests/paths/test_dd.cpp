@@ -4,7 +4,7 @@
 //    without fma), on random operands with random exponent gaps and cancellation;
 //  - interval operations (interval.hpp): results contain the exact result for points drawn
 //    from the operand intervals;
-//  - hex_dyadic prints exactly what mpfr_asprintf("%Ra") prints;
+//  - core::hex_dyadic prints exactly what mpfr_asprintf("%Ra") prints;
 //  - the irrationality proof never claims "no rational root" for a quartic with one
 //    (rational-N constructions), and agrees with the exact path's rationality test.
 #define BOOST_TEST_MODULE paths_dd
@@ -20,7 +20,7 @@
 #include "alhazen/alhazen.hpp"
 #include "core/exact_solver.hpp"
 #include "paths/dd.hpp"
-#include "paths/hexfloat.hpp"
+#include "core/number_text.hpp"
 #include "paths/interval.hpp"
 #include "paths/irrationality.hpp"
 #include "support/exact_input.hpp"
@@ -29,6 +29,8 @@
 #include "support/rational_n.hpp"
 
 using namespace alhazen::paths;
+using alhazen::core::i128;
+using alhazen::core::hex_dyadic;
 
 namespace {
 

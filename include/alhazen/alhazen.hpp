@@ -10,7 +10,11 @@
 // field (require_finite, types.hpp; docs/numeric.md, "Non-finite inputs");
 // bits outside [1, max_bits]; a non-binary64 input on the fast path.  No
 // path ever returns an N it did not compute: an internal failure (its exact
-// fallback's std::bad_alloc or resource limit) is thrown, not answered.  std::logic_error means an internal inconsistency that
+// fallback's std::bad_alloc or resource limit) is thrown, not answered.  A
+// record that exceeds its resource limit throws core::ResourceLimitError, a
+// std::runtime_error whose message starts "resource limit: " (declared in
+// src/core/resources.hpp; docs/numeric.md, "Resource limits").
+// std::logic_error means an internal inconsistency that
 // the proofs exclude (e.g. two candidate roots passing the selection rule):
 // a bug to report, never observed in the tests.  std::bad_alloc may escape
 // on exhausted memory.

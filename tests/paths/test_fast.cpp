@@ -237,13 +237,9 @@ BOOST_AUTO_TEST_CASE(nonfinite_inputs_throw_the_same_named_error_on_every_path) 
             BOOST_TEST(message_of([&] { (void)solve_certified(qq); }) == expected);
             BOOST_TEST(message_of([&] { (void)solve(qq, Path::fast); }) == expected);
             BOOST_TEST(message_of([&] { (void)solve(qq, Path::certified); }) == expected);
-            // The exact path and classify: the same exception type (their entry
-            // checks are in src/core; the message names the field there too
-            // once require_finite is their first statement).
-            const std::string me = message_of([&] { (void)solve_exact(qq); });
-            const std::string mc = message_of([&] { (void)classify(qq); });
-            BOOST_TEST((me != "no exception" && me != "another exception"));
-            BOOST_TEST((mc != "no exception" && mc != "another exception"));
+            // The exact path and classify: require_finite is their first statement too.
+            BOOST_TEST(message_of([&] { (void)solve_exact(qq); }) == expected);
+            BOOST_TEST(message_of([&] { (void)classify(qq); }) == expected);
             BOOST_TEST(message_of([&] { require_finite(qq); }) == expected);
             BOOST_TEST(message_of([&] { require_finite(q); }) == expected);
         }

@@ -5,7 +5,7 @@
 // differences (S-C), (L-C), (S-L) (each one rounded subtraction, then an
 // exact power-of-two scaling that makes every leaf at most 1 in magnitude)
 // and the scaled radius (exact).  E is written once, as a template over its
-// number type (filters.cpp), and evaluated three ways:
+// number type (filters.hpp, pred_*), and evaluated three ways:
 //   double  -> the computed value V^;
 //   Perm    -> the computed permanent P^ (same tree, |leaves|, '-' as '+');
 //   Bound   -> at compile time, constants alpha, gamma, G such that

@@ -26,7 +26,6 @@
 // 131 are tried by direct evaluation only when all of those fail (about 1%).
 #include "paths/irrationality.hpp"
 
-#include <array>
 #include <cstdint>
 #include <cstring>
 #include <vector>

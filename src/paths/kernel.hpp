@@ -218,7 +218,8 @@ struct Refined {
     DD x, y;
     std::array<DD, 3> n;
     double last_step = 0;  ///< size of the last Newton correction (relative)
-    bool converged = false;  ///< the predicted error after the last step is below 2^-60 relative
+    bool converged = false;  ///< the last step was below tol and the predicted next correction moves each
+                             ///< coordinate of N by at most 2^-62 of itself plus 2^-100 of the scale (refine_xy)
 };
 
 /// A compensated accumulator (Ogita, Rump, Oishi, "Accurate sum and dot

@@ -1,6 +1,9 @@
 // alhazen core — MPFR intervals with outward rounding (see interval.hpp).
 #include "core/interval.hpp"
 
+#include <initializer_list>
+#include <utility>
+
 namespace alhazen::core {
 
 Ival::Ival(mpfr_prec_t prec) {
@@ -65,48 +68,35 @@ void iv_sub(Ival& r, const Ival& a, const Ival& b) {
     mpfr_sub(r.hi, a.hi, b.lo, MPFR_RNDU);
 }
 
-void iv_mul(Ival& r, const Ival& a, const Ival& b) {
+namespace {
+
+using MpfrOp = int (*)(mpfr_ptr, mpfr_srcptr, mpfr_srcptr, mpfr_rnd_t);
+
+// r = [min, max] of op over the four endpoint pairs, each rounded outward
+// (sound for * always and for / when b excludes 0).  Case on signs is
+// faster, but the four-product rule is simplest and sound.
+void four_products(Ival& r, const Ival& a, const Ival& b, MpfrOp op) {
     mpfr_prec_t p = r.prec();
     MpfrVar t(p), lo(p), hi(p);
-    // Case on signs is faster, but the four-product rule is simplest and sound.
-    mpfr_mul(lo, a.lo, b.lo, MPFR_RNDD);
-    mpfr_mul(hi, a.lo, b.lo, MPFR_RNDU);
-    mpfr_mul(t, a.lo, b.hi, MPFR_RNDD);
-    mpfr_min(lo, lo, t, MPFR_RNDD);
-    mpfr_mul(t, a.lo, b.hi, MPFR_RNDU);
-    mpfr_max(hi, hi, t, MPFR_RNDU);
-    mpfr_mul(t, a.hi, b.lo, MPFR_RNDD);
-    mpfr_min(lo, lo, t, MPFR_RNDD);
-    mpfr_mul(t, a.hi, b.lo, MPFR_RNDU);
-    mpfr_max(hi, hi, t, MPFR_RNDU);
-    mpfr_mul(t, a.hi, b.hi, MPFR_RNDD);
-    mpfr_min(lo, lo, t, MPFR_RNDD);
-    mpfr_mul(t, a.hi, b.hi, MPFR_RNDU);
-    mpfr_max(hi, hi, t, MPFR_RNDU);
+    op(lo, a.lo, b.lo, MPFR_RNDD);
+    op(hi, a.lo, b.lo, MPFR_RNDU);
+    for (const auto& pr : {std::make_pair(a.lo, b.hi), std::make_pair(a.hi, b.lo), std::make_pair(a.hi, b.hi)}) {
+        op(t, pr.first, pr.second, MPFR_RNDD);
+        mpfr_min(lo, lo, t, MPFR_RNDD);
+        op(t, pr.first, pr.second, MPFR_RNDU);
+        mpfr_max(hi, hi, t, MPFR_RNDU);
+    }
     mpfr_swap(r.lo, lo);
     mpfr_swap(r.hi, hi);
 }
 
+}  // namespace
+
+void iv_mul(Ival& r, const Ival& a, const Ival& b) { four_products(r, a, b, mpfr_mul); }
+
 bool iv_div(Ival& r, const Ival& a, const Ival& b) {
     if (mpfr_sgn(b.lo) <= 0 && mpfr_sgn(b.hi) >= 0) return false;
-    mpfr_prec_t p = r.prec();
-    MpfrVar t(p), lo(p), hi(p);
-    mpfr_div(lo, a.lo, b.lo, MPFR_RNDD);
-    mpfr_div(hi, a.lo, b.lo, MPFR_RNDU);
-    mpfr_div(t, a.lo, b.hi, MPFR_RNDD);
-    mpfr_min(lo, lo, t, MPFR_RNDD);
-    mpfr_div(t, a.lo, b.hi, MPFR_RNDU);
-    mpfr_max(hi, hi, t, MPFR_RNDU);
-    mpfr_div(t, a.hi, b.lo, MPFR_RNDD);
-    mpfr_min(lo, lo, t, MPFR_RNDD);
-    mpfr_div(t, a.hi, b.lo, MPFR_RNDU);
-    mpfr_max(hi, hi, t, MPFR_RNDU);
-    mpfr_div(t, a.hi, b.hi, MPFR_RNDD);
-    mpfr_min(lo, lo, t, MPFR_RNDD);
-    mpfr_div(t, a.hi, b.hi, MPFR_RNDU);
-    mpfr_max(hi, hi, t, MPFR_RNDU);
-    mpfr_swap(r.lo, lo);
-    mpfr_swap(r.hi, hi);
+    four_products(r, a, b, mpfr_div);
     return true;
 }
 

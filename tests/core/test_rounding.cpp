@@ -213,3 +213,64 @@ BOOST_AUTO_TEST_CASE(enclosure_endpoints_are_short_and_read_back) {
         }
     }
 }
+
+namespace {
+
+// A rational v the oracle does not reveal (exact_value false): enclosed by
+// MPFR's directed conversions widened by an ulp, signs exact.  round_coordinate must find
+// the rounding boundaries (and 0) exactly and then report v exactly.
+class HiddenRational final : public alhazen::core::CoordinateOracle {
+public:
+    explicit HiddenRational(mpq_class v) : v_(std::move(v)) {}
+    bool exact_value(mpq_class&) override { return false; }
+    void enclose(long, mpfr_t lo, mpfr_t hi) override {
+        // Never a point (one ulp outward), so only the exact tests can decide.
+        mpfr_set_q(lo, v_.get_mpq_t(), MPFR_RNDD);
+        mpfr_set_q(hi, v_.get_mpq_t(), MPFR_RNDU);
+        mpfr_nextbelow(lo);
+        mpfr_nextabove(hi);
+    }
+    int sign_minus(const mpq_class& t) override { return v_ > t ? 1 : (v_ == t ? 0 : -1); }
+
+private:
+    mpq_class v_;
+};
+
+}  // namespace
+
+// Expected roundings by hand (ties to even; the boundary between -0 and
+// -2^-1074 is -2^-1075, a tie that goes to -0).
+BOOST_AUTO_TEST_CASE(hidden_boundaries_are_reported_exactly) {
+    struct Case {
+        mpq_class v;
+        double n;
+    };
+    const Case cases[] = {{1 + pow2(-53), 1.0},
+                          {1 + 3 * pow2(-53), 1.0 + 0x1p-51},
+                          {mpq_class(0), 0.0},
+                          {-pow2(-1075), -0.0},
+                          {3 * pow2(-1075), 0x1p-1073},
+                          {pow2(1024) - pow2(970), HUGE_VAL}};
+    for (const Case& c : cases) {
+        for (int bits : {1, 60, 500}) {
+            HiddenRational o(c.v);
+            const auto rc = alhazen::core::round_coordinate(o, bits);
+            BOOST_TEST_INFO("v = " << c.v.get_str() << ", bits = " << bits);
+            BOOST_TEST(same_double(rc.n, c.n));
+            BOOST_TEST(rc.exact);
+            BOOST_TEST(rc.enclosure.lo == rc.enclosure.hi);
+            BOOST_TEST(exact_test::endpoint(rc.enclosure.lo) == c.v);
+        }
+    }
+    // Not a boundary: rounded, not exact, enclosure of width <= 2^-bits around v.
+    for (int bits : {1, 60, 500}) {
+        const mpq_class v(1, 3);
+        HiddenRational o(v);
+        const auto rc = alhazen::core::round_coordinate(o, bits);
+        BOOST_TEST(same_double(rc.n, 1.0 / 3.0));
+        BOOST_TEST(!rc.exact);
+        const mpq_class lo = exact_test::endpoint(rc.enclosure.lo), hi = exact_test::endpoint(rc.enclosure.hi);
+        BOOST_TEST((lo <= v && v <= hi));
+        BOOST_TEST(hi - lo <= pow2(-bits));
+    }
+}

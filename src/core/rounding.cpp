@@ -6,23 +6,15 @@
 #include <cmath>
 #include <cstdint>
 #include <climits>
-#include <cstring>
 #include <stdexcept>
 
 #include "core/exact_number.hpp"
 #include "core/interval.hpp"
+#include "core/number_text.hpp"
 
 namespace alhazen::core {
 
 namespace {
-
-// Position of d in the ordered sequence of binary64 results (-0 < +0).
-std::int64_t order_key(double d) {
-    std::uint64_t u;
-    std::memcpy(&u, &d, sizeof u);
-    if (u >> 63) return -static_cast<std::int64_t>(u & 0x7fffffffffffffffull) - 1;
-    return static_cast<std::int64_t>(u);
-}
 
 double mpfr_rn(const mpfr_t x) {
     if (mpfr_zero_p(x)) return 0.0;  // +0: an exact zero endpoint means v >= 0 or v <= 0, see below
@@ -171,7 +163,8 @@ struct Rounder {
         // An endpoint equal to 0 is rounded as +0: for lo = 0, v >= 0 so
         // RN(v) >= +0; for hi = 0, v <= 0 so RN(v) <= +0 (= RN(0)).
         double dlo = mpfr_rn(lo), dhi = mpfr_rn(hi);
-        std::int64_t klo = order_key(dlo), khi = order_key(dhi);
+        // Positions in the ordered sequence of binary64 results (-0 < +0).
+        std::int64_t klo = binary64_order(dlo), khi = binary64_order(dhi);
         if (klo == khi) {
             out.n = dlo;
             rounded = true;

@@ -78,16 +78,16 @@ mpq_class frame_y(const ShiftFrame& fr, const mpq_class& s) {
     return y + fr.off;
 }
 
-void cluster_rec(const ZPoly& f, const ShiftFrame& fr, double z, long sigma, int depth, int& nodes,
-                 std::vector<RootBracket>& out) {
-    if (!std::isfinite(z) || z == 0.0 || f.size() < 2) return;
-    if (++nodes > max_cluster_shifts) return;
+// Returns G(s) = 2^(kn) f((m + s)/2^k) (trimmed), the exact integer Taylor
+// shift of f (degree n >= 1) to the dyadic centre c = z 2^sigma = m 2^-k
+// (z finite, nonzero), and sets m and k >= 0.
+ZPoly taylor_shift(const ZPoly& f, double z, long sigma, mpz_class& m, long& k) {
     // c = z 2^sigma = m 2^-k exactly.
     int ez;
     double fz = std::frexp(z, &ez);
-    mpz_class m(std::ldexp(fz, 53));
+    m = mpz_class(std::ldexp(fz, 53));
     long e = ez - 53 + sigma;
-    long k = 0;
+    k = 0;
     if (e >= 0)
         mpz_mul_2exp(m.get_mpz_t(), m.get_mpz_t(), static_cast<mp_bitcnt_t>(e));
     else
@@ -103,6 +103,16 @@ void cluster_rec(const ZPoly& f, const ShiftFrame& fr, double z, long sigma, int
             if (j == 0) break;
         }
     while (!G.empty() && sgn(G.back()) == 0) G.pop_back();
+    return G;
+}
+
+void cluster_rec(const ZPoly& f, const ShiftFrame& fr, double z, long sigma, int depth, int& nodes,
+                 std::vector<RootBracket>& out) {
+    if (!std::isfinite(z) || z == 0.0 || f.size() < 2) return;
+    if (++nodes > max_cluster_shifts) return;
+    mpz_class m;
+    long k = 0;
+    const ZPoly G = taylor_shift(f, z, sigma, m, k);
     if (G.size() < 2) return;
     // The frame of G: s_parent = (m + s) 2^-k.
     ShiftFrame sub{fr.top, frame_y(fr, mpq_class(m) / (mpq_class(1) << static_cast<mp_bitcnt_t>(k))), fr.E + k};

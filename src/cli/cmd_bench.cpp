@@ -29,6 +29,7 @@
 #include "alhazen/alhazen.hpp"
 #include "cli/app.hpp"
 #include "cli/command.hpp"
+#include "core/number_text.hpp"
 #include "core/parallel.hpp"
 #include "datasets/families.hpp"
 #include "paths/paths_internal.hpp"
@@ -63,12 +64,6 @@ using Clock = std::chrono::steady_clock;
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
-long long order_key(double d) {
-    long long u;
-    std::memcpy(&u, &d, sizeof u);
-    return u < 0 ? -(u & 0x7fffffffffffffffLL) - 1 : u;
 }
 
 template <class Fn>
@@ -192,10 +187,10 @@ int run(int argc, char** argv) {
             if (sr.found != refl) ++es.mis;
             if (!refl) continue;
             for (int k = 0; k < 3; ++k) {
-                ef.u.push_back(std::llabs(order_key(fr.n[k]) - order_key(ex[i].n[k])));
+                ef.u.push_back(std::llabs(core::binary64_order(fr.n[k]) - core::binary64_order(ex[i].n[k])));
                 if (sr.found) {
                     const double v = sr.n[k];
-                    es.u.push_back(std::isfinite(v) ? std::llabs(order_key(v) - order_key(ex[i].n[k]))
+                    es.u.push_back(std::isfinite(v) ? std::llabs(core::binary64_order(v) - core::binary64_order(ex[i].n[k]))
                                                     : (1LL << 62));
                 }
             }

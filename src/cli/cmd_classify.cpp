@@ -83,27 +83,15 @@ int run_classify(int argc, char** argv) {
         for (std::size_t i = 0; i < batch.size(); ++i) {
             const formats::Record& r = batch[i];
             if (!r.ok) any_error = true;
-            if (csv) {
-                formats::CsvRow row;
-                row.add(std::to_string(r.line));
-                if (r.ok)
-                    formats::append_classification_cells(row, cls[i]);
-                else
-                    formats::append_error_cells(row, r.error, columns);
-                text += row.str();
-            } else {
+            if (csv)
+                text += r.ok ? formats::classification_csv_row(r.line, cls[i]) : formats::error_csv_row(r.line, r.error, columns);
+            else
                 text += r.ok ? formats::classification_json(r.line, cls[i]) : formats::error_json(r.line, r.error);
-            }
             text.push_back('\n');
         }
         write_ok = out.write(text);
     }
-    if (std::string e = source.read_error(); !e.empty() && write_ok) {
-        out.abort();
-        return app.fail(e, exit_usage);
-    }
-    if (!out.finish()) return exit_failure;
-    return any_error ? exit_record_errors : exit_ok;
+    return finish_command(app, source, out, write_ok, any_error);
 }
 
 const Registration reg{{"classify", "exact status and flags of each record, without computing N", &run_classify}};

@@ -108,32 +108,19 @@ int run_solve(int argc, char** argv) {
                 r.error = "line " + std::to_string(r.line) + ": " + results[slot[i]].error;
                 slot[i] = std::size_t(-1);
             }
-            if (csv) {
-                formats::CsvRow row;
-                row.add(std::to_string(r.line));
-                if (slot[i] == std::size_t(-1))
-                    formats::append_error_cells(row, r.error, columns);
-                else
-                    formats::append_result_cells(row, results[slot[i]], with_enclosure);
-                text += row.str();
-            } else {
-                text += slot[i] == std::size_t(-1) ? formats::error_json(r.line, r.error)
-                                                   : formats::result_json(r.line, results[slot[i]], with_enclosure);
-            }
+            const bool failed = slot[i] == std::size_t(-1);
+            if (csv)
+                text += failed ? formats::error_csv_row(r.line, r.error, columns)
+                               : formats::result_csv_row(r.line, results[slot[i]], with_enclosure);
+            else
+                text += failed ? formats::error_json(r.line, r.error)
+                               : formats::result_json(r.line, results[slot[i]], with_enclosure);
             text.push_back('\n');
             if (slot[i] == std::size_t(-1)) any_error = true;
         }
         write_ok = out.write(text);
     }
-    // A write error ends the run at once (the rest could not be written);
-    // commit() reports it, naming the output.  After a read error a regular
-    // --output file is not published (it would look complete).
-    if (std::string e = source.read_error(); !e.empty() && write_ok) {
-        out.abort();
-        return app.fail(e, exit_usage);
-    }
-    if (!out.finish()) return exit_failure;
-    return any_error ? exit_record_errors : exit_ok;
+    return finish_command(app, source, out, write_ok, any_error);
 }
 
 const Registration reg{{"solve", "certified reflection point for each record (JSON Lines or CSV)", &run_solve}};

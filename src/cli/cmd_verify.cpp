@@ -1,11 +1,10 @@
-// `alhazen verify`: compares an implementation's answers with a certified
-// dataset (docs/datasets.md, "verify").  The answers come from a results
-// file (--results), from a user's program run on the dataset's inputs
-// (--run: its stdin gets one input line per record through a pipe, its
-// stdout is read as a results stream through a pipe; no temporary files), or
-// from a built-in implementation (--implementation).  Streams the dataset in
-// batches; memory does not grow with its size (lines are bounded by
-// datasets::line_limit).
+// `alhazen verify`: the options and the wiring only (docs/datasets.md,
+// "verify").  The run itself (the dataset streamed in batches, answers from
+// --results, a --run program or --implementation) is
+// datasets::run_session (verify_session.hpp); the manifest check is
+// datasets::check_manifest (manifest.hpp); the reports are the Verifier's.
+// Here: option checks, SIGPIPE ignored, SIGINT/SIGTERM/SIGHUP handlers while
+// a --run program runs, exit statuses, the report outputs.
 // Verdict (docs/datasets.md, "Verdict and exit status"): FAIL (exit 1) for
 // every reason Verifier::failure_reasons() gives, including the --run
 // program's non-zero exit, signal or timeout; the summary (also under
@@ -20,8 +19,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <iostream>
 #include <limits>
 #include <memory>
 #include <string>
@@ -31,8 +28,7 @@
 #include "cli/app.hpp"
 #include "cli/command.hpp"
 #include "datasets/manifest.hpp"
-#include "datasets/verify_io.hpp"
-#include "datasets/verify_run.hpp"
+#include "datasets/verify_session.hpp"
 #include "formats/output_file.hpp"
 #include "formats/json_writer.hpp"
 
@@ -121,28 +117,16 @@ int check_manifest(const App& app, const std::string& manifest, const std::strin
     return v == datasets::ManifestVerdict::pass ? exit_ok : exit_failure;
 }
 
-std::string json_program(const std::string& cmd, const datasets::ProgramRun& run,
-                         const datasets::ProgramRun::Outcome& o, std::uint64_t lines_total) {
-    using End = datasets::ProgramRun::Outcome::End;
-    const char* end = o.end == End::exited     ? "exited"
-                    : o.end == End::signaled   ? "signaled"
-                    : o.end == End::timed_out  ? "timed_out"
-                    : o.end == End::interrupted ? "interrupted"
-                                               : "not_started";
-    std::string j = "{\"command\":" + formats::json_quote(cmd) + ",\"end\":\"" + end + "\"";
-    if (o.end == End::exited) j += ",\"exit_code\":" + std::to_string(o.code);
-    if (o.end == End::signaled) j += ",\"signal\":" + std::to_string(o.signal);
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.3f", o.seconds);
-    j += std::string(",\"seconds\":") + buf;
-    if (run.timeout_seconds() > 0)
-        j += ",\"timeout_seconds\":" + formats::shortest_decimal(run.timeout_seconds());
-    else
-        j += ",\"timeout_seconds\":\"inf\"";
-    j += ",\"input_lines\":" + std::to_string(lines_total) + ",\"input_lines_written\":" +
-         std::to_string(run.input_lines_written()) + ",\"stdin_closed_early\":" +
-         (run.stdin_closed_early() ? "true" : "false") + "}";
-    return j;
+// The implementation's name in the reports.
+std::string implementation_name(const App& app, datasets::Builtin builtin, const std::string& run_cmd,
+                                const std::string& results) {
+    const char* builtin_name = builtin == datasets::Builtin::fast  ? "fast"
+                             : builtin == datasets::Builtin::seed  ? "seed"
+                             : builtin == datasets::Builtin::exact ? "exact"
+                                                                   : "certified";
+    return app.given("--implementation") ? std::string(builtin_name)
+         : !run_cmd.empty()              ? "run: " + run_cmd
+                                         : "results: " + results;
 }
 
 int run_verify(int argc, char** argv) {
@@ -201,131 +185,34 @@ int run_verify(int argc, char** argv) {
     if (int rc = app.parse(argc, argv); rc >= 0) return rc;
     (void)numbers;  // answers are compared as binary64 in either mode (docs/datasets.md)
     if (!manifest.empty()) return check_manifest(app, manifest, dataset);
-    if (app.given("--implementation") && builtin == datasets::Builtin::seed && !datasets::seed_method_available())
-        return app.usage_error("the seed's method is not available in this build");
 
     // A write to a closed pipe (our stdout, the program's stdin) gives EPIPE, never SIGPIPE.
     ::signal(SIGPIPE, SIG_IGN);
-    if (std::string p = datasets::input_file_problem(dataset, run_cmd.empty()); !p.empty())
-        return app.fail("dataset: " + p + (run_cmd.empty() ? "" : " (--run reads the dataset twice)"), exit_usage);
-    if (!results.empty())
-        if (std::string p = datasets::input_file_problem(results, true); !p.empty()) return app.fail("results: " + p, exit_usage);
-
-    auto open_dataset = [&](std::ifstream& f) -> std::istream* {
-        if (dataset == "-") return &std::cin;
-        f.open(dataset, std::ios::binary);
-        return f ? &f : nullptr;
-    };
-    auto input_error = [&](const std::string& e) { return app.fail(e, exit_usage); };
-
-    // --run: pass 1 of the dataset feeds the program's stdin, chunk by chunk.
-    std::ifstream df1;
-    std::unique_ptr<datasets::DatasetReader> reader1;
-    std::uint64_t input_lines = 0;
+    datasets::VerifySession session;
+    session.dataset = dataset;
+    session.results = results;
+    session.run_cmd = run_cmd;
+    session.run_hex = run_hex;
+    session.timeout = timeout;
+    session.builtin = builtin;
+    session.threads = threads;
+    session.stop = &g_stop;
+    session.group = &g_pgid;
     std::unique_ptr<StopSignals> stop_signals;
-    std::unique_ptr<datasets::ProgramRun> run;
-    std::ifstream rf;
-    std::unique_ptr<datasets::ResultsReader> answers_in;
     if (!run_cmd.empty()) {
-        std::istream* ds = open_dataset(df1);
-        if (!ds) return input_error("cannot open dataset '" + dataset + "'");
-        reader1 = std::make_unique<datasets::DatasetReader>(*ds);
-        auto produce = [&reader1, &input_lines, run_hex](std::string& chunk) {
-            datasets::DatasetRecord rec;
-            std::string line, err;
-            bool ok = true;
-            while (chunk.size() < (std::size_t{1} << 16) && reader1->next(rec, line, ok, err)) {
-                if (!ok) break;  // pass 2 reports the line
-                if (rec.error) continue;
-                chunk += datasets::program_input_line(rec.query, run_hex);
-                chunk += '\n';
-                ++input_lines;
-            }
-            return !chunk.empty();
-        };
         g_stop = 0;
         stop_signals = std::make_unique<StopSignals>();
-        run = std::make_unique<datasets::ProgramRun>();
-        std::string err;
-        if (!run->start(run_cmd, produce, timeout, &g_stop, err)) return app.fail("--run: " + err, exit_usage);
-        g_pgid = run->group();
-        datasets::ProgramRun* r = run.get();
-        answers_in = std::make_unique<datasets::ResultsReader>([r](char* b, std::size_t n) { return r->read(b, n); });
-    } else if (results == "-") {
-        answers_in = std::make_unique<datasets::ResultsReader>(std::cin);
-    } else if (!results.empty()) {
-        rf.open(results, std::ios::binary);
-        if (!rf) return input_error("cannot open results '" + results + "'");
-        answers_in = std::make_unique<datasets::ResultsReader>(rf);
     }
-    auto interrupted = [&]() {
-        if (run) run->finish();
-        g_pgid = 0;
-        const int sig = g_stop;
-        std::fprintf(stderr, "alhazen verify: interrupted by signal %d; the program's process group was killed\n", sig);
-        return 128 + sig;
-    };
-
-    std::ifstream df;
-    std::istream* ds = open_dataset(df);
-    if (!ds) return input_error("cannot open dataset '" + dataset + "'");
     datasets::Verifier verifier(vopt);
-    datasets::DatasetReader reader(*ds);
-    std::vector<datasets::DatasetRecord> batch;
-    std::vector<std::string> lines;
-    std::vector<datasets::Answer> answers;
-    std::uint64_t dataset_records = 0;
-    bool more = true;
-    while (more) {
-        batch.clear();
-        lines.clear();
-        answers.clear();
-        datasets::DatasetRecord rec;
-        std::string line, err;
-        bool ok = true;
-        while (batch.size() < 4096 && (more = reader.next(rec, line, ok, err))) {
-            if (!ok) return input_error(err);
-            ++dataset_records;
-            if (g_stop) return interrupted();
-            if (rec.error) {
-                verifier.add_dataset_error();
-                if (answers_in) answers_in->skip_record(rec.key.index);
-                continue;
-            }
-            if (answers_in) answers.push_back(answers_in->answer_for(rec.key.index));
-            if (answers_in && !answers_in->dataset_order_error().empty())
-                return input_error("dataset '" + dataset + "': " + answers_in->dataset_order_error());
-            batch.push_back(rec);
-            lines.push_back(reader.record_json(line));
-        }
-        if (!answers_in) datasets::builtin_answers(builtin, batch, answers, threads);
-        for (std::size_t i = 0; i < batch.size(); ++i) verifier.add(batch[i], lines[i], answers[i]);
+    const datasets::SessionEnd end = datasets::run_session(session, verifier);
+    if (end.kind == datasets::SessionEnd::Kind::input_error) return app.fail(end.error, exit_usage);
+    if (end.kind == datasets::SessionEnd::Kind::interrupted) {
+        std::fprintf(stderr, "alhazen verify: interrupted by signal %d; the program's process group was killed\n",
+                     end.signal);
+        return 128 + end.signal;
     }
-    if (dataset_records == 0) return input_error("dataset '" + dataset + "' has no records");
-    const char* builtin_name = builtin == datasets::Builtin::fast  ? "fast"
-                             : builtin == datasets::Builtin::seed  ? "seed"
-                             : builtin == datasets::Builtin::exact ? "exact"
-                                                                   : "certified";
-    std::string impl = app.given("--implementation") ? std::string(builtin_name)
-                     : !run_cmd.empty()              ? "run: " + run_cmd
-                                                     : "results: " + results;
-    if (answers_in) verifier.set_match(answers_in->finish());
-    if (g_stop) return interrupted();
-    if (run) {
-        datasets::ProgramRun::Outcome o = run->finish();
-        g_pgid = 0;
-        if (g_stop) return interrupted();
-        stop_signals.reset();
-        datasets::ExternalStatus ext;
-        ext.text = "program: " + datasets::describe(o, timeout);
-        if (run->stdin_closed_early())
-            ext.text += "; it closed its input after " + std::to_string(run->input_lines_written()) + " of " +
-                        std::to_string(input_lines) + " lines";
-        using End = datasets::ProgramRun::Outcome::End;
-        if (o.end != End::exited || o.code != 0) ext.failures.push_back("the program " + datasets::describe(o, timeout));
-        ext.json = json_program(run_cmd, *run, o, input_lines);
-        verifier.set_program(std::move(ext));
-    }
+    stop_signals.reset();
+    const std::string impl = implementation_name(app, builtin, run_cmd, results);
 
     formats::OutputFile out;
     if (!app.open_output(out, output)) return exit_failure;

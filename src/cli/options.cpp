@@ -179,4 +179,13 @@ std::size_t query_bytes(const Query& q) {
     return n;
 }
 
+int finish_command(const App& app, RecordSource& source, Output& out, bool write_ok, bool any_error) {
+    if (std::string e = source.read_error(); !e.empty() && write_ok) {
+        out.abort();
+        return app.fail(e, exit_usage);
+    }
+    if (!out.finish()) return exit_failure;
+    return any_error ? exit_record_errors : exit_ok;
+}
+
 }  // namespace alhazen::cli

@@ -78,5 +78,12 @@ std::size_t query_bytes(const Query& q);
 /// or else the exit code to return.
 int start_command(App& app, int argc, char** argv, Options& opt, RecordSource& source, Output& out);
 
+/// The common end of `solve` and `classify`: returns the exit code.  A
+/// write error ended the run at once (`write_ok` false; commit() reports
+/// it, naming the output); after a read error a regular --output file is
+/// not published (it would look complete) and the exit is 2; otherwise 1
+/// when `any_error` (some record was an error record), else 0.
+int finish_command(const App& app, RecordSource& source, Output& out, bool write_ok, bool any_error);
+
 
 }  // namespace alhazen::cli

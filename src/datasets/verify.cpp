@@ -28,15 +28,6 @@ namespace alhazen::datasets {
 
 namespace {
 
-__extension__ typedef __int128 i128;
-
-i128 ordinal(double x) noexcept {
-    std::uint64_t b;
-    std::memcpy(&b, &x, sizeof b);
-    const std::uint64_t mag = b & ~(std::uint64_t{1} << 63);
-    return (b >> 63) ? -static_cast<i128>(mag) : static_cast<i128>(mag);
-}
-
 std::size_t kind_index(Answer::Kind k) { return static_cast<std::size_t>(k); }
 
 bool correct(Status cert, Answer::Kind k) {
@@ -117,13 +108,6 @@ const char* to_string(Answer::Kind k) noexcept {
         case Answer::Kind::unparsable: return "unparsable";
     }
     return "?";
-}
-
-std::uint64_t ulp_distance(double a, double b) noexcept {
-    if (!std::isfinite(a) || !std::isfinite(b)) return UINT64_MAX;
-    i128 d = ordinal(a) - ordinal(b);
-    if (d < 0) d = -d;
-    return static_cast<std::uint64_t>(d);
 }
 
 double norm_ulps(const std::array<double, 3>& a, const std::array<double, 3>& n, double radius, double& abs_error) noexcept {

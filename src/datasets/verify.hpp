@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "core/number_text.hpp"
 #include "datasets/dataset_record.hpp"
 
 namespace alhazen::datasets {
@@ -60,10 +61,10 @@ struct MatchStats;  // verify_io.hpp
 /// Returns the answer column name ("reflects", ..., "missing", "unparsable").
 const char* to_string(Answer::Kind k) noexcept;
 
-/// Returns the binary64 distance between a and b (number of representable
-/// values from one to the other; 0 when equal, -0 == +0); UINT64_MAX when
-/// either is not finite.
-std::uint64_t ulp_distance(double a, double b) noexcept;
+/// The binary64 distance between a and b (number of representable values
+/// from one to the other; 0 when equal, -0 == +0; UINT64_MAX when either is
+/// not finite): the one ordering module's (core/number_text.hpp).
+using core::ulp_distance;
 
 /// Returns the normwise error |a - n| / radius in units of 2^-53, guaranteed
 /// finite for finite a (capped at DBL_MAX) and +inf when a coordinate of a

@@ -57,8 +57,6 @@ Answer answer_of(Builtin impl, const DoubleQuery& q) {
 
 }  // namespace
 
-bool seed_method_available() noexcept { return true; }
-
 void builtin_answers(Builtin impl, const std::vector<DatasetRecord>& records, std::vector<Answer>& answers,
                      unsigned threads) {
     answers.assign(records.size(), Answer{});

@@ -1,6 +1,7 @@
 // Inputs of `verify` (docs/datasets.md, "verify"): reading a dataset,
 // reading an implementation's answers and matching them to records, running
-// built-in implementations.  (Running a user's program: verify_run.hpp.)
+// built-in implementations.  (Running a user's program: verify_run.hpp;
+// one whole verify run: verify_session.hpp.)
 //
 // Lines: every line (dataset or answers) is read with a limit of
 // `line_limit` bytes (1 MiB) without ever holding more than the limit in
@@ -168,9 +169,6 @@ enum class Builtin { fast, seed, exact, certified };
 
 /// Parses "fast", "seed", "exact", "certified".
 bool parse_builtin(const std::string& name, Builtin& out);
-
-/// Returns true when the seed's method is available in this build.
-bool seed_method_available() noexcept;
 
 /// Fills answers[i] with the built-in implementation's answer for records[i],
 /// on `threads` threads (0 = all cores).

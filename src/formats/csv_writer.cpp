@@ -104,4 +104,25 @@ std::string csv_header(const std::vector<std::string>& leading, const std::vecto
     return row.str();
 }
 
+std::string result_csv_row(std::uint64_t line, const Result& r, bool with_enclosure) {
+    CsvRow row;
+    row.add(std::to_string(line));
+    append_result_cells(row, r, with_enclosure);
+    return row.str();
+}
+
+std::string classification_csv_row(std::uint64_t line, const Classification& c) {
+    CsvRow row;
+    row.add(std::to_string(line));
+    append_classification_cells(row, c);
+    return row.str();
+}
+
+std::string error_csv_row(std::uint64_t line, std::string_view message, std::size_t columns) {
+    CsvRow row;
+    row.add(std::to_string(line));
+    append_error_cells(row, message, columns);
+    return row.str();
+}
+
 }  // namespace alhazen::formats

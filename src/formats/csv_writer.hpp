@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -57,5 +58,17 @@ void append_error_cells(CsvRow& row, std::string_view message, std::size_t colum
 
 /// Returns a header row: `leading` columns followed by `columns`.
 std::string csv_header(const std::vector<std::string>& leading, const std::vector<std::string>& columns);
+
+/// Returns solve's CSV row for record `line` (no line end): the line
+/// number, then append_result_cells.
+std::string result_csv_row(std::uint64_t line, const Result& r, bool with_enclosure);
+
+/// Returns classify's CSV row for record `line` (no line end): the line
+/// number, then append_classification_cells.
+std::string classification_csv_row(std::uint64_t line, const Classification& c);
+
+/// Returns an error record's CSV row (no line end): the line number, then
+/// append_error_cells(row, message, columns).
+std::string error_csv_row(std::uint64_t line, std::string_view message, std::size_t columns);
 
 }  // namespace alhazen::formats

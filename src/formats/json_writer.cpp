@@ -22,11 +22,6 @@
 
 namespace alhazen::formats {
 
-// The number texts of the one module (core/number_text.hpp).
-std::string hex_double(double d) { return core::hex_double(d); }
-
-std::string shortest_decimal(double d) { return core::shortest_decimal(d); }
-
 namespace {
 
 // Returns the length of the valid UTF-8 sequence starting at s[i], or 0.

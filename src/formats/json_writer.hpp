@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "alhazen/types.hpp"
+#include "core/number_text.hpp"
 
 namespace alhazen::formats {
 
@@ -20,14 +21,13 @@ namespace alhazen::formats {
 inline constexpr int output_format_version = 1;
 
 
-/// Returns `d` in the C99 "%a" form, e.g. "0x1.6a09e667f3bcdp-1", "0x0p+0",
-/// "-0x1p-1074" (glibc's form: subnormals as "0x0.xxxp-1022"); exact.  An
-/// infinity is "Infinity" / "-Infinity" (docs/cli.md, "Infinities"), NaN "NaN".
-std::string hex_double(double d);
-
-/// Returns the shortest decimal that reads back as `d` (std::to_chars); an
-/// infinity is "Infinity" / "-Infinity", NaN "NaN".
-std::string shortest_decimal(double d);
+/// The number texts of the one binary64 text module (core/number_text.hpp):
+/// hex_double is the C99 "%a" form (exact; glibc's, subnormals as
+/// "0x0.xxxp-1022"), shortest_decimal the shortest decimal that reads back
+/// as the same double; an infinity is "Infinity" / "-Infinity" (docs/cli.md,
+/// "Infinities"), NaN "NaN".
+using core::hex_double;
+using core::shortest_decimal;
 
 /// Returns `s` as a JSON string literal (quotes and escapes; bytes that are
 /// not valid UTF-8 are replaced by U+FFFD so the output is always valid JSON).

@@ -145,20 +145,33 @@ struct Parser {
         return decimal(value);
     }
 
-    bool decimal(mpq_class& value) {
-        std::string mant;
-        std::size_t n_int = digits(mant, false);
-        std::size_t n_frac = 0;
+    // Reads digits [. digits] (hexadecimal when hex) into mant; sets n_frac
+    // to the count after the point and returns the count of all digits.
+    std::size_t mantissa(std::string& mant, bool hex, std::size_t& n_frac) {
+        const std::size_t n_int = digits(mant, hex);
+        n_frac = 0;
         if (peek() == '.') {
             ++i;
-            n_frac = digits(mant, false);
+            n_frac = digits(mant, hex);
         }
-        if (n_int + n_frac == 0) return fail("no digits");
+        return n_int + n_frac;
+    }
+
+    // Reads an optional exponent introduced by `mark` (either case) into e
+    // (0 when absent); returns false after a malformed exponent (failed).
+    bool optional_exponent(char mark, long& e) {
+        e = 0;
+        if (peek() != mark && peek() != mark - 'a' + 'A') return true;
+        ++i;
+        return exponent(e);
+    }
+
+    bool decimal(mpq_class& value) {
+        std::string mant;
+        std::size_t n_frac = 0;
+        if (mantissa(mant, false, n_frac) == 0) return fail("no digits");
         long e = 0;
-        if (peek() == 'e' || peek() == 'E') {
-            ++i;
-            if (!exponent(e)) return false;
-        }
+        if (!optional_exponent('e', e)) return false;
         if (!at_end()) return unexpected();
         if (e > max_exponent || e < -max_exponent)  // only when saturating (binary64 mode)
             return fail("exponent out of range (the limit is |exponent| <= " + std::to_string(max_exponent) + ")");
@@ -181,18 +194,10 @@ struct Parser {
 
     bool hex_float(mpq_class& value) {
         std::string mant;
-        std::size_t n_int = digits(mant, true);
         std::size_t n_frac = 0;
-        if (peek() == '.') {
-            ++i;
-            n_frac = digits(mant, true);
-        }
-        if (n_int + n_frac == 0) return at_end() ? fail("no hexadecimal digits after 0x") : unexpected();
+        if (mantissa(mant, true, n_frac) == 0) return at_end() ? fail("no hexadecimal digits after 0x") : unexpected();
         long e = 0;
-        if (peek() == 'p' || peek() == 'P') {
-            ++i;
-            if (!exponent(e)) return false;
-        }
+        if (!optional_exponent('p', e)) return false;
         if (!at_end()) return unexpected();
         mpz_class m(mant, 16);
         long net = e - 4 * static_cast<long>(n_frac);

@@ -24,6 +24,7 @@
 
 #include <cmath>
 
+#include "core/uncertain.hpp"
 #include "paths/dd.hpp"
 
 namespace alhazen::paths {
@@ -98,14 +99,6 @@ ALHAZEN_INLINE DI di_scale(const DI& a, double p2) noexcept { return DI{dd_scale
 /// Returns a double interval containing a.
 ALHAZEN_INLINE Iv di_to_iv(const DI& a) noexcept { return Iv{a.m.h, rad_up(std::fabs(a.m.l) + a.r)}; }
 
-/// Returns +1 / -1 when every point of a is > 0 / < 0, else 0.
-ALHAZEN_INLINE int di_sign(const DI& a) noexcept {
-    const double t = rad_up(std::fabs(a.m.l) + a.r);
-    if (a.m.h > t) return 1;
-    if (-a.m.h > t) return -1;
-    return 0;
-}
-
 ALHAZEN_INLINE Iv iv_exact(double x) noexcept { return Iv{x, 0.0}; }
 
 ALHAZEN_INLINE Iv iv_add(const Iv& a, const Iv& b) noexcept {
@@ -128,11 +121,12 @@ ALHAZEN_INLINE Iv iv_mul_d(const Iv& a, double b) noexcept {
     return Iv{m, rad_up(std::fabs(b) * a.r + unit_roundoff * std::fabs(m))};
 }
 
-/// Returns +1 / -1 when every point of a is > 0 / < 0, else 0.
-ALHAZEN_INLINE int iv_sign(const Iv& a) noexcept {
-    if (a.m > a.r) return 1;
-    if (-a.m > a.r) return -1;
-    return 0;
+/// Returns the sign of every point of a: positive / negative when a lies
+/// strictly right / left of 0, zero for the point 0, else undecided (the same
+/// convention as core::iv_sign, core/uncertain.hpp).
+ALHAZEN_INLINE USign iv_sign(const Iv& a) noexcept {
+    if (a.m == 0.0 && a.r == 0.0) return USign::certain(Sign::zero);
+    return sign_beyond(a.m, a.r);
 }
 
 /// Returns an upper bound of max |x| over a.

@@ -112,8 +112,8 @@ ALHAZEN_INLINE bool certify_root(const DoubleQuery& q, const ExactDiffs& e, doub
         // den over the enclosure: den(m) + 2 B (y - ym).
         const Iv den = iv_add(di_to_iv(den_m), iv_mul(iv_mul(two, B), ky));
         const Iv detJ = iv_sub(iv_mul(J11, J22), iv_mul(J12, J21));
-        if (iv_sign(xs) <= 0 || iv_sign(ys) <= 0 || iv_sign(ns) <= 0 || iv_sign(nlv) <= 0 || iv_sign(den) == 0 ||
-            iv_sign(detJ) == 0)
+        if (!iv_sign(xs).is(Sign::positive) || !iv_sign(ys).is(Sign::positive) || !iv_sign(ns).is(Sign::positive) ||
+            !iv_sign(nlv).is(Sign::positive) || !certainly_nonzero(iv_sign(den)) || !certainly_nonzero(iv_sign(detJ)))
             return false;
 
         // N_i = C_i + up (N_i(m) + (x - xm) s_i + (y - ym) l_i).

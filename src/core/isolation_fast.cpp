@@ -230,6 +230,19 @@ bool one_root_in(const ZPoly& f, const mpq_class& lo, const mpq_class& hi) {
     return variations == 1;
 }
 
+// Used by fast_select when the interval filter cannot decide, e.g. near
+// grazing, where N.L - 1 (u) nearly vanishes at y*, and by the CGAL path.
+bool selection_exact(RootBracket& b, const SelectionPolys& sp, int& den_sign) {
+    const QPoly y_poly = {mpq_class(0), mpq_class(1)};
+    const int sd = sign_at_root(b, to_qpoly(sp.den));
+    if (sd == 0 || sign_at_root(b, y_poly) < 0) return false;
+    if (sign_at_root(b, to_qpoly(sp.xnum)) * sd <= 0) return false;
+    if (sign_at_root(b, to_qpoly(sp.u)) * sd < 0) return false;
+    if (sign_at_root(b, to_qpoly(sp.w)) * sd < 0) return false;
+    den_sign = sd;
+    return true;
+}
+
 namespace {
 
 // Returns true when the selection rule holds strictly on the whole bracket
@@ -271,20 +284,6 @@ bool selection_holds_on(RootBracket& b, const SelectionPolys& sp) {
     return false;
 }
 
-// Exact selection rule at the single root of f in b (one_root_in proved):
-// the rule of the CGAL path (den != 0, y >= 0, xnum den > 0, u den >= 0,
-// w den >= 0) decided by exact signs.  Used when the interval filter cannot
-// decide, e.g. near grazing, where N.L - 1 (u) nearly vanishes at y*.
-bool selection_exact(RootBracket& b, const SelectionPolys& sp, int& den_sign) {
-    const QPoly y_poly = {mpq_class(0), mpq_class(1)};
-    const int sd = sign_at_root(b, to_qpoly(sp.den));
-    if (sd == 0 || sign_at_root(b, y_poly) < 0) return false;
-    if (sign_at_root(b, to_qpoly(sp.xnum)) * sd <= 0) return false;
-    if (sign_at_root(b, to_qpoly(sp.u)) * sd < 0) return false;
-    if (sign_at_root(b, to_qpoly(sp.w)) * sd < 0) return false;
-    den_sign = sd;
-    return true;
-}
 
 }  // namespace
 

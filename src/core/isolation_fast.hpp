@@ -60,6 +60,12 @@ std::vector<RootBracket> cluster_brackets(const ZPoly& f, double z, long sigma, 
 /// decided exactly by Descartes' rule of signs.
 bool one_root_in(const ZPoly& f, const mpq_class& lo, const mpq_class& hi);
 
+/// Returns true when the selection rule of Theorem 2 (den != 0, y >= 0,
+/// xnum den > 0, u den >= 0, w den >= 0) holds at the root of f that b
+/// isolates, decided by exact signs (sign_at_root, which may refine b); then
+/// sets den_sign to sign(den(y)).  Guaranteed exact; b must isolate one root.
+bool selection_exact(RootBracket& b, const SelectionPolys& sp, int& den_sign);
+
 /// Returns true and sets `out` to a bracket guaranteed to isolate y* (the
 /// root of the square-free f selected by the rule of Theorem 2, sp built
 /// from the same query); false when the fast method does not succeed.

@@ -123,18 +123,13 @@ void select_simple_root(ExactSolution& sol, bool fast) {
         sol.root = std::move(chosen);
         sol.den_sign = sign_at_root(sol.root, sol.den);
     } else {
-        // Certified isolation of every real root (CGAL) and exact signs.
-        const QPoly y_poly = {mpq_class(0), mpq_class(1)};
-        const QPoly u = to_qpoly(sp.u), w = to_qpoly(sp.w);
+        // Certified isolation of every real root (CGAL) and exact signs; the
+        // pole root y0 (den = 0) fails the rule: not the solution here.
         int found = 0;
         for (const IsolatedRoot& ir : isolate_real_roots(f)) {
             RootBracket b = make_bracket(f, ir);
-            int sd = sign_at_root(b, sol.den);
-            if (sd == 0) continue;  // the pole root y0: not the solution here
-            if (sign_at_root(b, y_poly) < 0) continue;
-            if (sign_at_root(b, sol.xnum) * sd <= 0) continue;
-            if (sign_at_root(b, u) * sd < 0) continue;
-            if (sign_at_root(b, w) * sd < 0) continue;
+            int sd = 0;
+            if (!selection_exact(b, sp, sd)) continue;
             if (found++) throw std::logic_error("two roots of r pass the selection rule");
             sol.root = std::move(b);
             sol.den_sign = sd;

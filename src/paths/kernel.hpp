@@ -74,9 +74,12 @@ struct PlaneApprox {
     bool ok = false;      ///< converged on the visible arc
 };
 
-/// Plane quantities of stage 1.
+/// Plane quantities of stage 1 (units of R): sigma = |S'|, sm1 = sigma - 1,
+/// L' = (l1, l2), lnorm = |L'|, b = B/R^2, sp1 = sigma + 1, cm1 = c - 1 with
+/// c = K/R^2, isig = 1/sigma, tl = tan(t_L/2), q the coefficients of Q.
 struct Plane {
     double sigma, sm1, l1, l2, lnorm, b;
+    double sp1, cm1, c, isig, tl;
     double q[5];
 };
 
@@ -102,37 +105,44 @@ ALHAZEN_INLINE void plane_to_xy(const Plane& p, double t, double& x, double& y) 
     x = (n1 - y * p.l1) / p.sigma;
 }
 
-/// Stage 1: approximate x, y of the solution (the input reflects, is not
-/// parallel, S is not on the sphere; fv from filter_classify).
-template <bool F>
-ALHAZEN_INLINE PlaneApprox plane_solve(const FilterValues& fv) noexcept {
-    PlaneApprox out;
-    Plane p;
+/// Sets p from the filter's values; returns false (stage 1 fails) when the
+/// plane is numerically undetermined (l2 not > 0) or a coefficient of Q is
+/// not finite.
+ALHAZEN_INLINE bool plane_of(const FilterValues& fv, Plane& p) noexcept {
     const double r = fv.v.r, r2 = r * r, ir2 = 1.0 / r2;
-    const double am1 = fv.a_r2 * ir2, cm1 = fv.k_r2 * ir2;
+    const double am1 = fv.a_r2 * ir2;
+    p.cm1 = fv.k_r2 * ir2;
     p.b = fv.b * ir2;
     const double kk = ((fv.cross[0] * fv.cross[0] + fv.cross[1] * fv.cross[1]) + fv.cross[2] * fv.cross[2]) * ir2 * ir2;
     p.sigma = std::sqrt(1.0 + am1);
-    const double sp1 = p.sigma + 1.0;
-    p.sm1 = am1 / sp1;
-    const double isig = 1.0 / p.sigma;
-    p.l1 = p.b * isig;
-    p.l2 = std::sqrt(kk) * isig;
-    const double c = 1.0 + cm1;
-    p.lnorm = std::sqrt(c);
+    p.sp1 = p.sigma + 1.0;
+    p.sm1 = am1 / p.sp1;
+    p.isig = 1.0 / p.sigma;
+    p.l1 = p.b * p.isig;
+    p.l2 = std::sqrt(kk) * p.isig;
+    p.c = 1.0 + p.cm1;
+    p.lnorm = std::sqrt(p.c);
     p.q[0] = p.l2 * p.sm1;
     p.q[1] = -2.0 * ((2.0 * p.b - p.l1) - p.sigma);
     p.q[2] = -6.0 * p.sigma * p.l2;
     p.q[3] = 2.0 * ((2.0 * p.b + p.l1) + p.sigma);
-    p.q[4] = p.l2 * sp1;
-    if (!(p.l2 > 0.0) || !std::isfinite(p.q[1] + p.q[3] + p.q[4])) return out;
-
+    p.q[4] = p.l2 * p.sp1;
+    if (!(p.l2 > 0.0) || !std::isfinite(p.q[1] + p.q[3] + p.q[4])) return false;
     // tan(t_L / 2), well conditioned on both sides.
-    const double tl = p.l1 >= 0.0 ? p.l2 / (p.lnorm + p.l1) : (p.lnorm - p.l1) / p.l2;
+    p.tl = p.l1 >= 0.0 ? p.l2 / (p.lnorm + p.l1) : (p.lnorm - p.l1) / p.l2;
+    return true;
+}
+
+/// Stage 1's fast attempt: Halley's method from the small-angle guess.
+/// Returns true (out set, out.ok) when it converges on the visible arc with
+/// x > 0, y >= 0; otherwise false (out.x, out.y may hold the rejected point).
+template <bool F>
+ALHAZEN_INLINE bool plane_halley(const Plane& p, PlaneApprox& out) noexcept {
     // Small-angle guess: sigma phi_S/(sigma-1) = |l| phi_L/(|l|-1), phi_S + phi_L = t_L,
     // i.e. phi_S = rho t_L; tan(rho t_L / 2) ~ rho T / (1 + (1 - rho)(sqrt(1 + T^2) - 1))
     // with T = tan(t_L / 2) (exact for rho = 0, 1/2, 1); the root is below 1.
-    const double ws = p.sm1 * isig, wl = cm1 / ((p.lnorm + 1.0) * p.lnorm);
+    const double tl = p.tl;
+    const double ws = p.sm1 * p.isig, wl = p.cm1 / ((p.lnorm + 1.0) * p.lnorm);
     const double rho = ws / (ws + wl);
     double t = (rho * tl) / (1.0 + (1.0 - rho) * (std::sqrt(1.0 + tl * tl) - 1.0));
     t = t < 0.999 ? t : 0.999;
@@ -153,27 +163,31 @@ ALHAZEN_INLINE PlaneApprox plane_solve(const FilterValues& fv) noexcept {
             break;
         }
     }
-    if (conv) {
-        // On the visible arc, up to relative rounding slack: N.S >= 1 <=>
-        // t^2 (sigma+1) <= sigma-1; N.L >= 1 <=> l1 (1-t^2) + 2 l2 t >= 1 + t^2;
-        // between S' and L' <=> 0 <= t <= tan(t_L/2).  Division-free.
-        const double t2 = t * t;
-        const bool vis_s = t2 * sp1 <= p.sm1 * (1 + 0x1p-30);
-        const double nl = (p.l1 * (1.0 - t2) + 2.0 * p.l2 * t) - (1.0 + t2);
-        const double nl_scale = (std::fabs(p.l1) * (1.0 + t2) + 2.0 * p.l2 * t) + (1.0 + t2);
-        const bool vis_l = nl >= -0x1p-40 * nl_scale;
-        if (vis_s && vis_l && t >= 0.0 && t <= tl * (1 + 0x1p-40)) {
-            plane_to_xy(p, t, out.x, out.y);
-            out.ok = out.x > 0.0 && out.y >= 0.0;
-            if (out.ok) return out;
-        }
-    }
+    if (!conv) return false;
+    // On the visible arc, up to relative rounding slack: N.S >= 1 <=>
+    // t^2 (sigma+1) <= sigma-1; N.L >= 1 <=> l1 (1-t^2) + 2 l2 t >= 1 + t^2;
+    // between S' and L' <=> 0 <= t <= tan(t_L/2).  Division-free.
+    const double t2 = t * t;
+    const bool vis_s = t2 * p.sp1 <= p.sm1 * (1 + 0x1p-30);
+    const double nl = (p.l1 * (1.0 - t2) + 2.0 * p.l2 * t) - (1.0 + t2);
+    const double nl_scale = (std::fabs(p.l1) * (1.0 + t2) + 2.0 * p.l2 * t) + (1.0 + t2);
+    const bool vis_l = nl >= -0x1p-40 * nl_scale;
+    if (!(vis_s && vis_l && t >= 0.0 && t <= tl * (1 + 0x1p-40))) return false;
+    plane_to_xy(p, t, out.x, out.y);
+    out.ok = out.x > 0.0 && out.y >= 0.0;
+    return out.ok;
+}
 
-    // Safeguarded Newton-bisection on the visible arc.
-    const double mu = std::sqrt(cm1);
-    double hi = std::sqrt(p.sm1 / sp1);
+/// Stage 1's safe attempt: safeguarded Newton-bisection on the visible arc.
+/// Sets out (out.ok when finite); leaves out unchanged when Q does not change
+/// sign from + to - on the arc's (widened) endpoints.
+template <bool F>
+ALHAZEN_INLINE void plane_bisect(const Plane& p, PlaneApprox& out) noexcept {
+    const double tl = p.tl;
+    const double mu = std::sqrt(p.cm1);
+    double hi = std::sqrt(p.sm1 / p.sp1);
     hi = hi < tl ? hi : tl;
-    double lo = (p.l2 - p.l1 * mu) / ((c + p.l1) + p.l2 * mu);
+    double lo = (p.l2 - p.l1 * mu) / ((p.c + p.l1) + p.l2 * mu);
     // Widen slightly against rounding of the endpoints; then require the signs.
     lo = lo > 0.0 ? lo * (1 - 0x1p-40) : 0.0;
     hi = hi * (1 + 0x1p-40);
@@ -181,8 +195,8 @@ ALHAZEN_INLINE PlaneApprox plane_solve(const FilterValues& fv) noexcept {
     double dq;
     if (q_eval<F>(p, lo, dq) < 0.0) lo = 0.0;
     if (q_eval<F>(p, hi, dq) > 0.0) hi = tl * (1 + 0x1p-40) < 1.0 ? tl * (1 + 0x1p-40) : 1.0;
-    if (q_eval<F>(p, lo, dq) < 0.0 || q_eval<F>(p, hi, dq) > 0.0) return out;
-    t = 0.5 * (lo + hi);
+    if (q_eval<F>(p, lo, dq) < 0.0 || q_eval<F>(p, hi, dq) > 0.0) return;
+    double t = 0.5 * (lo + hi);
     for (int it = 0; it < 200; ++it) {
         const double qv = q_eval<F>(p, t, dq);
         ++out.iterations;
@@ -200,6 +214,19 @@ ALHAZEN_INLINE PlaneApprox plane_solve(const FilterValues& fv) noexcept {
     }
     plane_to_xy(p, t, out.x, out.y);
     out.ok = std::isfinite(out.x) && std::isfinite(out.y);
+}
+
+/// Stage 1: approximate x, y of the solution (the input reflects, is not
+/// parallel, S is not on the sphere; fv from the filter, classify_filtered).
+/// Returns out.ok == false when the plane is undetermined or neither attempt
+/// lands on the visible arc (callers then start from parallel_start).
+template <bool F>
+ALHAZEN_INLINE PlaneApprox plane_solve(const FilterValues& fv) noexcept {
+    PlaneApprox out;
+    Plane p;
+    if (!plane_of(fv, p)) return out;
+    if (plane_halley<F>(p, out)) return out;
+    plane_bisect<F>(p, out);
     return out;
 }
 

@@ -1,5 +1,6 @@
 // alhazen core — the one module for binary64 text and binary64 ordering
-// (docs/numeric.md; used by paths, formats, datasets and cli).
+// (docs/cli.md "JSON Lines output", docs/paths.md "Contracts"; used by core,
+// paths, formats, datasets and cli).
 //
 // Two hexadecimal forms, both exact, both kept byte for byte as the outputs
 // have always printed them:

@@ -57,21 +57,18 @@ void input_cells(formats::CsvRow& row, const RecordKey& key, const DoubleQuery& 
         .add(family_name(key.family))
         .add(std::to_string(key.family_index));
     const bool unit = is_unit_sphere(q);
-    for (double v : q.s) row.add(hex_double(v));
-    for (double v : q.l) row.add(hex_double(v));
-    if (unit) {
-        row.add_empty(4);
-    } else {
-        for (double v : q.center) row.add(hex_double(v));
-        row.add(hex_double(q.radius));
-    }
-    for (double v : q.s) row.add(shortest_decimal(v));
-    for (double v : q.l) row.add(shortest_decimal(v));
-    if (unit) {
-        row.add_empty(4);
-    } else {
-        for (double v : q.center) row.add(shortest_decimal(v));
-        row.add(shortest_decimal(q.radius));
+    // The hex floats, then the shortest decimals: s, l, then centre and radius
+    // (empty cells for the unit sphere).
+    using Text = std::string (*)(double);
+    for (Text text : {Text(&hex_double), Text(&shortest_decimal)}) {
+        for (double v : q.s) row.add(text(v));
+        for (double v : q.l) row.add(text(v));
+        if (unit) {
+            row.add_empty(4);
+        } else {
+            for (double v : q.center) row.add(text(v));
+            row.add(text(q.radius));
+        }
     }
 }
 

@@ -115,6 +115,23 @@ std::string input_file_problem(const std::string& path, bool allow_stream) {
     return "'" + path + "' is " + file_kind(st.st_mode) + ", not a " + (allow_stream ? "file or FIFO" : "regular file");
 }
 
+namespace {
+
+// Reads `fd` to its end in 64 KiB chunks (EINTR retried), giving each to
+// sink(data, n) until it returns false; returns "" or the reason a read failed.
+template <class Sink>
+std::string read_chunks(int fd, Sink sink) {
+    std::vector<char> buf(std::size_t{1} << 16);
+    for (;;) {
+        ssize_t r = ::read(fd, buf.data(), buf.size());
+        if (r < 0 && errno == EINTR) continue;
+        if (r < 0) return std::strerror(errno);
+        if (r == 0 || !sink(buf.data(), static_cast<std::size_t>(r))) return "";
+    }
+}
+
+}  // namespace
+
 bool read_small_file(const std::string& path, std::size_t limit, std::string& out, std::string& error) {
     if (std::string p = input_file_problem(path, false); !p.empty()) return error = p, false;
     int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -129,23 +146,18 @@ bool read_small_file(const std::string& path, std::size_t limit, std::string& ou
         return error = "'" + path + "' is larger than " + std::to_string(limit) + " bytes", false;
     }
     out.clear();
-    char buf[1 << 16];
-    for (;;) {
-        ssize_t r = ::read(fd, buf, sizeof buf);
-        if (r < 0 && errno == EINTR) continue;
-        if (r < 0) {
-            error = "cannot read '" + path + "': " + std::strerror(errno);
-            ::close(fd);
+    bool too_large = false;
+    const std::string read_error = read_chunks(fd, [&](const char* data, std::size_t got) {
+        if (out.size() + got > limit) {
+            too_large = true;
             return false;
         }
-        if (r == 0) break;
-        if (out.size() + static_cast<std::size_t>(r) > limit) {
-            ::close(fd);
-            return error = "'" + path + "' is larger than " + std::to_string(limit) + " bytes", false;
-        }
-        out.append(buf, static_cast<std::size_t>(r));
-    }
+        out.append(data, got);
+        return true;
+    });
     ::close(fd);
+    if (!read_error.empty()) return error = "cannot read '" + path + "': " + read_error, false;
+    if (too_large) return error = "'" + path + "' is larger than " + std::to_string(limit) + " bytes", false;
     return true;
 }
 
@@ -157,27 +169,22 @@ bool compute_data_facts(const std::string& path, const std::string& format, std:
     if (fd < 0) return error = "cannot open data file '" + path + "': " + std::strerror(errno), false;
     std::uint64_t h = fnv1a_init, n = 0, lines = 0;
     bool line_has_text = false;
-    std::vector<char> buf(1 << 16);
-    for (;;) {
-        ssize_t r = ::read(fd, buf.data(), buf.size());
-        if (r < 0 && errno == EINTR) continue;
-        if (r < 0) {
-            error = "cannot read data file '" + path + "': " + std::strerror(errno);
-            ::close(fd);
-            return false;
-        }
-        if (r == 0) break;
-        const std::size_t got = static_cast<std::size_t>(r);
-        h = fnv1a_update(h, buf.data(), got);
+    const std::string read_error = read_chunks(fd, [&](const char* data, std::size_t got) {
+        h = fnv1a_update(h, data, got);
         n += got;
         for (std::size_t i = 0; i < got; ++i) {
-            if (buf[i] == '\n') {
+            if (data[i] == '\n') {
                 lines += line_has_text;
                 line_has_text = false;
             } else {
                 line_has_text = true;
             }
         }
+        return true;
+    });
+    if (!read_error.empty()) {
+        ::close(fd);
+        return error = "cannot read data file '" + path + "': " + read_error, false;
     }
     ::close(fd);
     lines += line_has_text;

@@ -129,81 +129,84 @@ std::string implementation_name(const App& app, datasets::Builtin builtin, const
                                          : "results: " + results;
 }
 
-int run_verify(int argc, char** argv) {
-    App app("verify", verify_text);
-    std::string dataset, results, run_cmd, report_json, manifest, output = "-";
-    datasets::Builtin builtin = datasets::Builtin::fast;
-    bool run_hex = false, quiet = false;
-    unsigned threads = 0;
-    double timeout = default_timeout;
+// The parsed command line of verify.
+struct VerifyArgs {
+    datasets::VerifySession s;  // dataset, --results, --run, --run-input, --timeout, --implementation, --threads
+    std::string report_json, manifest, output = "-";
+    bool quiet = false;
     NumberMode numbers = NumberMode::exact;
     datasets::VerifyOptions vopt;
-    app.positional("DATASET", dataset, "the certified dataset (with --check-manifest: DATA)");
-    app.text("--results", "FILE", results, "the answers, one line per record (a file, a FIFO or '-')");
-    app.text("--run", "CMD", run_cmd, "run CMD with /bin/sh; its stdout gives the answers");
-    app.choice("--run-input", "F", run_hex, {{"decimal", false}, {"hex", true}},
+};
+
+// Declares verify's options and their consistency checks on `app`.
+void declare_options(App& app, VerifyArgs& a) {
+    a.s.timeout = default_timeout;
+    app.positional("DATASET", a.s.dataset, "the certified dataset (with --check-manifest: DATA)");
+    app.text("--results", "FILE", a.s.results, "the answers, one line per record (a file, a FIFO or '-')");
+    app.text("--run", "CMD", a.s.run_cmd, "run CMD with /bin/sh; its stdout gives the answers");
+    app.choice("--run-input", "F", a.s.run_hex, {{"decimal", false}, {"hex", true}},
                "the numbers --run's program reads: decimal (default: shortest round-trip\n"
                "decimals) or hex (C99 hex floats)");
-    app.choice("--implementation", "IMPL", builtin,
+    app.choice("--implementation", "IMPL", a.s.builtin,
                {{"fast", datasets::Builtin::fast}, {"seed", datasets::Builtin::seed},
                 {"exact", datasets::Builtin::exact}, {"certified", datasets::Builtin::certified}},
                "a built-in implementation: fast (the library's double path), seed (the seed's\n"
                "method in double), exact or certified (self-check)");
     app.custom("--timeout", "SECONDS", "--run: kill the program's process group after SECONDS (default 600;\n0 = no limit); a timeout is a FAIL",
-               real_option("--timeout", timeout));
-    app.number("--max-ulps", "U", vopt.max_ulps, 0, std::numeric_limits<std::uint64_t>::max() - 1,
+               real_option("--timeout", a.s.timeout));
+    app.number("--max-ulps", "U", a.vopt.max_ulps, 0, std::numeric_limits<std::uint64_t>::max() - 1,
                "FAIL when a coordinate is more than U ulps off (default: no limit)");
     app.custom("--max-norm-ulps", "X", "FAIL when |N_answer - N| / R exceeds X units of 2^-53 (default: no limit)",
-               real_option("--max-norm-ulps", vopt.max_norm_ulps));
+               real_option("--max-norm-ulps", a.vopt.max_norm_ulps));
     app.custom("--max-error", "E", "FAIL when |N_answer - N| exceeds E, in the input's units (default: no limit)",
-               real_option("--max-error", vopt.max_error));
-    app.number("--max-misclassified", "M", vopt.max_misclassified, 0, std::numeric_limits<std::uint64_t>::max() - 1,
+               real_option("--max-error", a.vopt.max_error));
+    app.number("--max-misclassified", "M", a.vopt.max_misclassified, 0, std::numeric_limits<std::uint64_t>::max() - 1,
                "FAIL when more than M answers are misclassified (default: no limit)");
-    app.flag("--allow-missing", vopt.allow_missing, "records without an answer are no reason for FAIL");
-    app.number("--worst", "K", vopt.worst, 0, 100000, "keep the K worst cases per family (default 10)");
-    app.text("--report-json", "FILE", report_json, "also write the report as JSON (docs/datasets.md)");
-    app.add_output(output, "the text report");
-    app.add_threads(threads);
-    app.add_numbers(numbers);
-    app.flag("--quiet", quiet, "print only the summary: counts, result and every reason");
-    app.text("--check-manifest", "FILE", manifest, "check a data file against its manifest (see above)");
+    app.flag("--allow-missing", a.vopt.allow_missing, "records without an answer are no reason for FAIL");
+    app.number("--worst", "K", a.vopt.worst, 0, 100000, "keep the K worst cases per family (default 10)");
+    app.text("--report-json", "FILE", a.report_json, "also write the report as JSON (docs/datasets.md)");
+    app.add_output(a.output, "the text report");
+    app.add_threads(a.s.threads);
+    app.add_numbers(a.numbers);
+    app.flag("--quiet", a.quiet, "print only the summary: counts, result and every reason");
+    app.text("--check-manifest", "FILE", a.manifest, "check a data file against its manifest (see above)");
     app.set_epilog(verify_epilog);
-    app.check([&] {
+    app.check([&app, &a] {
+        const datasets::VerifySession& s = a.s;
         const int sources = app.given("--results") + app.given("--run") + app.given("--implementation");
-        if (!manifest.empty()) {
+        if (!a.manifest.empty()) {
             if (sources) return std::string("--check-manifest takes no --results, --run or --implementation");
             return std::string();
         }
-        if (dataset.empty()) return std::string("no dataset given");
+        if (s.dataset.empty()) return std::string("no dataset given");
         if (sources != 1) return std::string("give exactly one of --results, --run, --implementation");
-        if (!run_cmd.empty() && dataset == "-") return std::string("--run needs the dataset in a file (it is read twice)");
-        if (dataset == "-" && results == "-") return std::string("the dataset and --results cannot both be standard input");
-        if (app.given("--run-input") && run_cmd.empty()) return std::string("--run-input needs --run");
-        if (app.given("--timeout") && run_cmd.empty()) return std::string("--timeout needs --run");
+        if (!s.run_cmd.empty() && s.dataset == "-") return std::string("--run needs the dataset in a file (it is read twice)");
+        if (s.dataset == "-" && s.results == "-") return std::string("the dataset and --results cannot both be standard input");
+        if (app.given("--run-input") && s.run_cmd.empty()) return std::string("--run-input needs --run");
+        if (app.given("--timeout") && s.run_cmd.empty()) return std::string("--timeout needs --run");
         return std::string();
     });
+}
+
+int run_verify(int argc, char** argv) {
+    VerifyArgs a;
+    App app("verify", verify_text);
+    declare_options(app, a);
     if (int rc = app.parse(argc, argv); rc >= 0) return rc;
-    (void)numbers;  // answers are compared as binary64 in either mode (docs/datasets.md)
-    if (!manifest.empty()) return check_manifest(app, manifest, dataset);
+    // --numbers: answers are compared as binary64 in either mode (docs/datasets.md)
+    if (!a.manifest.empty()) return check_manifest(app, a.manifest, a.s.dataset);
 
     // A write to a closed pipe (our stdout, the program's stdin) gives EPIPE, never SIGPIPE.
     ::signal(SIGPIPE, SIG_IGN);
-    datasets::VerifySession session;
-    session.dataset = dataset;
-    session.results = results;
-    session.run_cmd = run_cmd;
-    session.run_hex = run_hex;
-    session.timeout = timeout;
-    session.builtin = builtin;
-    session.threads = threads;
+    datasets::VerifySession& session = a.s;
     session.stop = &g_stop;
     session.group = &g_pgid;
     std::unique_ptr<StopSignals> stop_signals;
-    if (!run_cmd.empty()) {
+    if (!session.run_cmd.empty()) {
         g_stop = 0;
         stop_signals = std::make_unique<StopSignals>();
     }
-    datasets::Verifier verifier(vopt);
+    datasets::Verifier verifier(a.vopt);
     const datasets::SessionEnd end = datasets::run_session(session, verifier);
     if (end.kind == datasets::SessionEnd::Kind::input_error) return app.fail(end.error, exit_usage);
     if (end.kind == datasets::SessionEnd::Kind::interrupted) {
@@ -212,15 +215,15 @@ int run_verify(int argc, char** argv) {
         return 128 + end.signal;
     }
     stop_signals.reset();
-    const std::string impl = implementation_name(app, builtin, run_cmd, results);
+    const std::string impl = implementation_name(app, session.builtin, session.run_cmd, session.results);
 
     formats::OutputFile out;
-    if (!app.open_output(out, output)) return exit_failure;
-    out.write(quiet ? verifier.summary_text() : verifier.text_report(impl));
+    if (!app.open_output(out, a.output)) return exit_failure;
+    out.write(a.quiet ? verifier.summary_text() : verifier.text_report(impl));
     if (!app.finish_output(out)) return exit_failure;
-    if (!report_json.empty()) {
+    if (!a.report_json.empty()) {
         formats::OutputFile rj;
-        if (!app.open_output(rj, report_json)) return exit_failure;
+        if (!app.open_output(rj, a.report_json)) return exit_failure;
         rj.write(verifier.json_report(impl));
         if (!app.finish_output(rj)) return exit_failure;
     }

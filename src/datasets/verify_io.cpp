@@ -10,8 +10,10 @@
 // number).
 #include "datasets/verify_io.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "alhazen/alhazen.hpp"
 #include "datasets/fast_format.hpp"
@@ -22,6 +24,33 @@
 namespace alhazen::datasets {
 
 namespace {
+
+// Returns true with the value of answer coordinate `t`: what strtod reads
+// whole, but read by the one number parser (parse_double_text: finite hex
+// and decimal numbers, -0 kept); the words inf, infinity, nan and nan(...)
+// in any case with an optional sign, and a number beyond the binary64
+// range (+-infinity, as strtod), are kept as answers with infinite error.
+bool answer_coordinate(const std::string& t, double& out) {
+    if (t.empty() || t.size() > 1000) return false;
+    if (parse_double_text(t, out)) return true;
+    std::string_view u = t;
+    const bool neg = u[0] == '-';
+    if (u[0] == '+' || u[0] == '-') u.remove_prefix(1);
+    std::string w(u);
+    for (char& c : w) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const double inf = neg ? -HUGE_VAL : HUGE_VAL;
+    if (w == "inf" || w == "infinity") return out = inf, true;
+    bool nan_word = w == "nan";
+    if (!nan_word && w.size() >= 5 && w.compare(0, 4, "nan(") == 0 && w.back() == ')') {
+        nan_word = true;
+        for (std::size_t i = 4; i + 1 < w.size(); ++i)
+            nan_word = nan_word && (std::isalnum(static_cast<unsigned char>(w[i])) || w[i] == '_');
+    }
+    if (nan_word) return out = std::copysign(std::numeric_limits<double>::quiet_NaN(), neg ? -1.0 : 1.0), true;
+    const NumberParse p = parse_number(u, NumberMode::binary64);
+    if (!p.ok && p.error.find("overflows") != std::string::npos) return out = inf, true;
+    return false;
+}
 
 bool status_word(const std::string& w, Answer::Kind& k) {
     if (w == "reflects") return k = Answer::Kind::reflects, true;
@@ -229,10 +258,8 @@ bool parse_answer_line(const std::string& raw, Answer& out, bool& has_index, std
         if (tok.size() != p + 4) return true;
         for (int i = 0; i < 3; ++i) {
             const std::string& t = tok[p + 1 + static_cast<std::size_t>(i)];
-            if (t.size() > 1000) return true;
-            char* end = nullptr;
-            double v = std::strtod(t.c_str(), &end);
-            if (end != t.c_str() + t.size() || t.empty()) return true;
+            double v;
+            if (!answer_coordinate(t, v)) return true;
             out.n[i] = v;  // NaN and infinities are kept: they count as infinite errors
         }
     } else if (tok.size() != p + 1) {

@@ -11,9 +11,10 @@
 // Results format (one line per record; blank lines and '#' lines skipped):
 //   text:  [INDEX] STATUS [NX NY NZ]
 //          STATUS is reflects | shadowed | invalid | none (no reflection);
-//          NX NY NZ are decimal or C99 hex numbers (read with strtod,
-//          correctly rounded), required when STATUS is reflects; INDEX is the
-//          record's global "index" from the dataset.
+//          NX NY NZ are decimal or C99 hex numbers (what strtod reads,
+//          read by the one number parser, correctly rounded), required
+//          when STATUS is reflects; INDEX is the record's global "index"
+//          from the dataset.
 //   JSONL: {"index":G,"status":"reflects","n":[x,y,z]} with numbers or
 //          number strings; "index" optional (solve's output works as is;
 //          its "line" field, when present, must increase).

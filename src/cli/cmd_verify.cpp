@@ -134,7 +134,6 @@ struct VerifyArgs {
     datasets::VerifySession s;  // dataset, --results, --run, --run-input, --timeout, --implementation, --threads
     std::string report_json, manifest, output = "-";
     bool quiet = false;
-    NumberMode numbers = NumberMode::exact;
     datasets::VerifyOptions vopt;
 };
 
@@ -167,7 +166,6 @@ void declare_options(App& app, VerifyArgs& a) {
     app.text("--report-json", "FILE", a.report_json, "also write the report as JSON (docs/datasets.md)");
     app.add_output(a.output, "the text report");
     app.add_threads(a.s.threads);
-    app.add_numbers(a.numbers);
     app.flag("--quiet", a.quiet, "print only the summary: counts, result and every reason");
     app.text("--check-manifest", "FILE", a.manifest, "check a data file against its manifest (see above)");
     app.set_epilog(verify_epilog);
@@ -193,7 +191,6 @@ int run_verify(int argc, char** argv) {
     App app("verify", verify_text);
     declare_options(app, a);
     if (int rc = app.parse(argc, argv); rc >= 0) return rc;
-    // --numbers: answers are compared as binary64 in either mode (docs/datasets.md)
     if (!a.manifest.empty()) return check_manifest(app, a.manifest, a.s.dataset);
 
     // A write to a closed pipe (our stdout, the program's stdin) gives EPIPE, never SIGPIPE.

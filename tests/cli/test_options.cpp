@@ -449,3 +449,12 @@ BOOST_AUTO_TEST_CASE(single_query_and_record_options) {
     const Run hex = run(dir, {"solve", "--S", "0x1.999999999999ap-4,2,0", "--L", "0,2,0"});
     BOOST_TEST(run(dir, {"solve", "--S", "0.1,2,0", "--L", "0,2,0", "--numbers", "double"}).out == hex.out);
 }
+
+// verify has no --numbers (answers are compared as binary64 whatever the
+// mode, so the option could change nothing): it is an unknown option there.
+BOOST_AUTO_TEST_CASE(verify_has_no_numbers_option) {
+    TempDir dir;
+    const Run r = run(dir, {"verify", "ref.jsonl", "--implementation", "fast", "--numbers", "double"});
+    BOOST_TEST(r.code == 2);
+    BOOST_TEST(r.err == usage_line("verify", "unknown option '--numbers'"));
+}

@@ -376,6 +376,23 @@ BOOST_AUTO_TEST_CASE(failure_reasons) {
 
 namespace {
 
+// RLIMIT_AS tests are meaningless under ASan/TSan: they reserve terabytes
+// of address space, and a forked child whose sanitizer allocation fails
+// deadlocks in the sanitizer's report lock instead of exiting.
+bool sanitized_build() {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    return true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+    return true;
+#else
+    return false;
+#endif
+#else
+    return false;
+#endif
+}
+
 // Child of a probe: under RLIMIT_AS = `mib` MiB, starts up to 200 threads
 // with 8 MiB stacks (as the CLI's threads get under RLIMIT_STACK = 8 MiB)
 // that block on a pipe; exits with the number that started.
@@ -454,6 +471,10 @@ alhazen_test::ProcessResult run_cli(const alhazen_test::TempDir& dir, const std:
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(cli_solve_200_threads_under_an_address_space_limit) {
+    if (sanitized_build()) {
+        BOOST_TEST_MESSAGE("skipped under a sanitizer (RLIMIT_AS)");
+        return;
+    }
     // 200 stacks of 8 MiB need 1600 MiB > 1024 MiB: thread creation must fail here.
     const int startable = probe_thread_starts(limit_mib);
     BOOST_TEST_MESSAGE("under RLIMIT_AS " << limit_mib << " MiB, " << startable << " of 200 threads started");
@@ -501,6 +522,10 @@ BOOST_AUTO_TEST_CASE(cli_solve_200_threads_under_an_address_space_limit) {
 }
 
 BOOST_AUTO_TEST_CASE(every_command_with_200_threads_under_an_address_space_limit) {
+    if (sanitized_build()) {
+        BOOST_TEST_MESSAGE("skipped under a sanitizer (RLIMIT_AS)");
+        return;
+    }
     // Issue 14 item 4: generate, verify, plot, bench and classify ended in
     // std::terminate when a thread could not start.  Under the same limit as
     // above each must end normally with the output of an unlimited

@@ -59,6 +59,7 @@ ProgramRun::~ProgramRun() {
     close_fd(in_fd_);
     close_fd(out_fd_);
     if (pipe_saved_) ::sigaction(SIGPIPE, &old_pipe_, nullptr);
+    if (chld_saved_) ::sigaction(SIGCHLD, &old_chld_, nullptr);
 }
 
 void ProgramRun::close_fd(int& fd) noexcept {
@@ -82,6 +83,13 @@ bool ProgramRun::start(const std::string& command, Input input, double timeout_s
     ign.sa_handler = SIG_IGN;
     sigemptyset(&ign.sa_mask);
     if (!pipe_saved_ && ::sigaction(SIGPIPE, &ign, &old_pipe_) == 0) pipe_saved_ = true;
+    // SIGCHLD ignored (inherited from whatever started verify) would make the
+    // kernel reap the program itself and its exit status unreadable: default
+    // disposition while the run exists.
+    struct sigaction dfl {};
+    dfl.sa_handler = SIG_DFL;
+    sigemptyset(&dfl.sa_mask);
+    if (!chld_saved_ && ::sigaction(SIGCHLD, &dfl, &old_chld_) == 0) chld_saved_ = true;
 
     int in_pipe[2], out_pipe[2];
     if (::pipe2(in_pipe, O_CLOEXEC) != 0) return error = std::string("cannot create a pipe: ") + std::strerror(errno), false;
@@ -190,7 +198,7 @@ long ProgramRun::read(char* buf, std::size_t n) {
         if (errno == EINTR) continue;
         if (errno != EAGAIN && errno != EWOULDBLOCK) {
             close_fd(out_fd_);
-            return 0;
+            return -1;  // a read error, not the end of the output (the run fails)
         }
         const bool writing = in_fd_ >= 0 && feed();
         pollfd p[2];
@@ -200,7 +208,8 @@ long ProgramRun::read(char* buf, std::size_t n) {
         int wait = slice_ms;
         if (timeout_ > 0) {
             double left = timeout_ - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-            wait = std::max(0, std::min(wait, static_cast<int>(left * 1000) + 1));
+            const double left_ms = std::max(0.0, left * 1000 + 1);  // in double: no overflow
+            wait = left_ms < wait ? static_cast<int>(left_ms) : wait;
         }
         const int events = ::poll(p, np, wait);  // EINTR: loop (the flag is looked at first)
         if (events == 0 && !leader_done_) {
@@ -222,16 +231,22 @@ ProgramRun::Outcome ProgramRun::finish() {
     close_fd(in_fd_);
     close_fd(out_fd_);
     int status = leader_status_;
+    bool have_status = leader_done_;
     for (; !leader_done_;) {
         pid_t w = ::waitpid(pid_, &status, WNOHANG);
-        if (w == pid_) break;
-        if (w < 0 && errno != EINTR) break;
+        if (w == pid_) {
+            have_status = true;
+            break;
+        }
+        if (w < 0 && errno != EINTR) break;  // the status is lost: reported as unknown (fails)
         if (stop_ && *stop_) interrupted_ = true;
         if (!interrupted_ && !timed_out_ && past_deadline()) timed_out_ = true;
         if (interrupted_ || timed_out_) {
             kill_group();
-            while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+            pid_t k;
+            while ((k = ::waitpid(pid_, &status, 0)) < 0 && errno == EINTR) {
             }
+            have_status = k == pid_;
             break;
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -243,6 +258,8 @@ ProgramRun::Outcome ProgramRun::finish() {
         outcome_.end = Outcome::End::interrupted;
     } else if (timed_out_) {
         outcome_.end = Outcome::End::timed_out;
+    } else if (!have_status) {
+        outcome_.end = Outcome::End::unknown;
     } else if (WIFEXITED(status)) {
         outcome_.end = Outcome::End::exited;
         outcome_.code = WEXITSTATUS(status);
@@ -258,6 +275,7 @@ std::string describe(const ProgramRun::Outcome& o, double timeout_seconds) {
     using End = ProgramRun::Outcome::End;
     switch (o.end) {
         case End::not_started: return "did not start";
+        case End::unknown: return "ended, but its exit status could not be read (waitpid failed)";
         case End::interrupted: return "was killed (verify was interrupted)";
         case End::timed_out: {
             char buf[64];

@@ -10,6 +10,10 @@
 // Guarantees:
 //   - SIGPIPE is ignored while a ProgramRun exists (a program that closes its
 //     input early gives EPIPE, which ends the input: stdin_closed_early());
+//   - SIGCHLD has its default disposition while a ProgramRun exists (an
+//     inherited SIG_IGN would let the kernel reap the program and lose its
+//     exit status); a status that still cannot be read is End::unknown, which
+//     fails the verification like any ending other than exit status 0;
 //     the program itself starts with the default dispositions and an empty
 //     signal mask;
 //   - a deadline (timeout seconds after start; 0 = none): when it passes, the
@@ -49,7 +53,7 @@ public:
 
     /// How the program ended.
     struct Outcome {
-        enum class End { not_started, exited, signaled, timed_out, interrupted };
+        enum class End { not_started, exited, signaled, timed_out, interrupted, unknown };
         End end = End::not_started;
         int code = -1;       ///< exit status (exited)
         int signal = 0;      ///< terminating signal (signaled)
@@ -59,7 +63,7 @@ public:
     ProgramRun() = default;
     ProgramRun(const ProgramRun&) = delete;
     ProgramRun& operator=(const ProgramRun&) = delete;
-    /// Kills (SIGKILL to the group) and reaps a program still running; restores SIGPIPE.
+    /// Kills (SIGKILL to the group) and reaps a program still running; restores SIGPIPE and SIGCHLD.
     ~ProgramRun();
 
     /// Returns true when `command` runs under /bin/sh -c in a new process
@@ -113,6 +117,8 @@ private:
     const volatile std::sig_atomic_t* stop_ = nullptr;
     struct sigaction old_pipe_ {};
     bool pipe_saved_ = false;
+    struct sigaction old_chld_ {};
+    bool chld_saved_ = false;
     Outcome outcome_;
 };
 

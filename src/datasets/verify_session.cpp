@@ -157,6 +157,7 @@ std::string program_json(const std::string& cmd, const ProgramRun& run, const Pr
                     : o.end == End::signaled   ? "signaled"
                     : o.end == End::timed_out  ? "timed_out"
                     : o.end == End::interrupted ? "interrupted"
+                    : o.end == End::unknown    ? "unknown"
                                                : "not_started";
     std::string j = "{\"command\":" + formats::json_quote(cmd) + ",\"end\":\"" + end + "\"";
     if (o.end == End::exited) j += ",\"exit_code\":" + std::to_string(o.code);

@@ -1,7 +1,9 @@
 // OutputFile (output_file.hpp; docs/hardening.md, "Outputs"): atomic
 // replacement of regular files, write-through for devices, FIFOs and
 // sockets, symlinks resolved, directories refused, every error reported.
-// Degenerate cases: an empty path is an error; "-" is standard output; a
+// Degenerate cases: an empty path is an error; "-" is standard output, and so
+// is a name of one of our own descriptors (/dev/stdout, /dev/fd/N,
+// /proc/self/fd/N, or a link to one: written through a duplicate); a
 // dangling symlink is refused; a temporary name that does not fit the
 // signal-cleanup table (more than max_slots at once, or a path longer than
 // PATH_MAX) is still removed by abort()/the destructor, only not by a signal.
@@ -107,6 +109,51 @@ mode_t current_umask() {
 
 constexpr std::size_t buffer_size = 1 << 20;
 
+// Returns a stream on `fd` (just opened or duplicated; -1 when that failed,
+// errno set), or nullptr with `error` naming `path` (fd is then closed).
+std::FILE* write_through_stream(int fd, const std::string& path, std::string& error) {
+    if (fd < 0) {
+        error = describe("cannot open", path, errno);
+        return nullptr;
+    }
+    std::FILE* f = ::fdopen(fd, "wb");
+    if (!f) {
+        error = describe("cannot open", path, errno);
+        ::close(fd);
+    }
+    return f;
+}
+
+// Returns N when `path`, or a link on the way from it, names this process's
+// own descriptor N (/dev/stdout, /dev/stderr, /dev/fd/N, /proc/self/fd/N,
+// /proc/PID/fd/N); else -1.  Writing to such a name must continue the open
+// file description (its offset, its O_APPEND), as "-" does: resolving it to a
+// regular file and renaming over it would replace the file that standard
+// output was redirected to.
+int descriptor_named(std::string path) {
+    const std::string self = "/proc/" + std::to_string(::getpid()) + "/fd/";
+    for (int hop = 0; hop < 40; ++hop) {
+        if (path == "/dev/stdout") return 1;
+        if (path == "/dev/stderr") return 2;
+        if (path == "/dev/stdin") return 0;
+        for (const std::string& prefix : {std::string("/dev/fd/"), std::string("/proc/self/fd/"), self}) {
+            if (path.size() > prefix.size() && path.compare(0, prefix.size(), prefix) == 0) {
+                const std::string digits = path.substr(prefix.size());
+                if (digits.size() <= 9 && digits.find_first_not_of("0123456789") == std::string::npos)
+                    return std::atoi(digits.c_str());
+            }
+        }
+        char buf[PATH_MAX];
+        const ssize_t n = ::readlink(path.c_str(), buf, sizeof buf - 1);
+        if (n <= 0) return -1;  // not a link (or unreadable): no descriptor name on the way
+        std::string next(buf, static_cast<std::size_t>(n));
+        if (next.empty()) return -1;
+        if (next[0] != '/') next = dir_of(path) + "/" + next;
+        path = next;
+    }
+    return -1;
+}
+
 }  // namespace
 
 OutputFile::OutputFile(OutputFile&& o) noexcept
@@ -172,6 +219,14 @@ bool OutputFile::open(const std::string& path, std::string& error) {
         stream_ = stdout;
         return true;
     }
+    if (const int named_fd = descriptor_named(path); named_fd >= 0) {
+        // One of our own descriptors: write through a duplicate of it.
+        stream_ = write_through_stream(::fcntl(named_fd, F_DUPFD_CLOEXEC, 3), path, error);
+        if (!stream_) return false;
+        target_ = path;
+        kind_ = Kind::write_through;
+        return true;
+    }
     std::string target = path;
     struct stat st {};
     bool exists = ::lstat(path.c_str(), &st) == 0;
@@ -209,17 +264,8 @@ bool OutputFile::open(const std::string& path, std::string& error) {
     }
     if (exists && !S_ISREG(st.st_mode)) {
         // Device, FIFO or socket: write through, never create or truncate.
-        int fd = ::open(target.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
-        if (fd < 0) {
-            error = describe("cannot open", path, errno);
-            return false;
-        }
-        stream_ = ::fdopen(fd, "wb");
-        if (!stream_) {
-            error = describe("cannot open", path, errno);
-            ::close(fd);
-            return false;
-        }
+        stream_ = write_through_stream(::open(target.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY), path, error);
+        if (!stream_) return false;
         kind_ = Kind::write_through;
     } else {
         // Absent or regular: a unique temporary beside the target.

@@ -36,6 +36,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include <dirent.h>
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
 #include <sys/wait.h>
@@ -286,6 +287,53 @@ BOOST_AUTO_TEST_CASE(api_symlink_to_a_pipe_like_dev_stdout) {
     BOOST_TEST(got == "through the pipe\n");
     BOOST_TEST(file_type(link) == S_IFLNK);
     BOOST_TEST(extra_entries(dir.path, {"stdout"}).empty());
+}
+
+BOOST_AUTO_TEST_CASE(api_own_descriptor_names_continue_the_open_file) {
+    // /dev/fd/N, /proc/self/fd/N (and /dev/stdout, a link to fd 1) name our
+    // own descriptor: when it is a regular file opened for appending, the
+    // bytes must be appended through it, never written to a temporary renamed
+    // over the file (which would drop what was there and what comes after).
+    TempDir dir("outputs");
+    const std::string log = dir.file("log");
+    write_file(log, "OLD\n");
+    const int fd = ::open(log.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+    BOOST_REQUIRE(fd >= 0);
+    const std::string link = dir.file("to_fd");
+    BOOST_REQUIRE(::symlink(("/proc/self/fd/" + std::to_string(fd)).c_str(), link.c_str()) == 0);
+    std::string err;
+    for (const std::string& name : {"/dev/fd/" + std::to_string(fd), "/proc/self/fd/" + std::to_string(fd), link}) {
+        OutputFile f;
+        BOOST_REQUIRE_MESSAGE(f.open(name, err), err);
+        BOOST_TEST((f.kind() == OutputFile::Kind::write_through), name);
+        BOOST_TEST(f.write("via " + name + "\n"));
+        BOOST_TEST(f.commit(err), err);
+    }
+    BOOST_REQUIRE(::write(fd, "TRAILER\n", 8) == 8);
+    ::close(fd);
+    const std::string fdname = std::to_string(fd);
+    BOOST_TEST(slurp_file(log) == "OLD\nvia /dev/fd/" + fdname + "\nvia /proc/self/fd/" + fdname + "\nvia " + link +
+                                      "\nTRAILER\n");
+    BOOST_TEST(file_type(link) == S_IFLNK);
+    BOOST_TEST(extra_entries(dir.path, {"log", "to_fd"}).empty());
+}
+
+BOOST_AUTO_TEST_CASE(cli_output_dev_stdout_appends_to_the_redirected_file) {
+    // `alhazen solve --example -o /dev/stdout >> log`: the shell opened log for
+    // appending; the answers must follow its old content, not replace it.
+    TempDir dir("outputs");
+    const std::string log = dir.file("log");
+    write_file(log, "OLD\n");
+    const std::string cmd = "'" + std::string(ALHAZEN_CLI_PATH) + "' classify --example --output /dev/stdout >> '" + log +
+                            "' && echo TRAILER >> '" + log + "'";
+    ProcessResult r = run_process({"/bin/sh", "-c", cmd}, "", dir, 120);
+    BOOST_TEST(r.exited);
+    BOOST_TEST(r.code == 0, r.err);
+    const std::string got = slurp_file(log);
+    BOOST_TEST(got.rfind("OLD\n{\"line\":3,\"status\":\"reflects\"", 0) == 0, got);
+    BOOST_TEST(got.size() > 12);
+    BOOST_TEST(got.compare(got.size() - 8, 8, "TRAILER\n") == 0, got);
+    BOOST_TEST(file_type(log) == S_IFREG);
 }
 
 BOOST_AUTO_TEST_CASE(api_fifo_stays_a_fifo_and_the_reader_gets_the_bytes) {

@@ -390,4 +390,22 @@ BOOST_AUTO_TEST_CASE(sigterm_and_sigint_kill_the_process_group) {
     no_temporaries();
 }
 
+BOOST_AUTO_TEST_CASE(exit_status_kept_when_started_with_sigchld_ignored) {
+    // An inherited SIG_IGN for SIGCHLD makes the kernel reap children by
+    // itself; verify must still see the program's exit status (it was read
+    // as 0, a PASS, before).  The wrapper ignores SIGCHLD and execs verify.
+    const std::string prog = script("late4.sh", std::string(replay_body) + "exit 4\n") + " " + dir.file("answers.txt");
+    const std::string wrapper = script("ignore_chld.sh", "trap '' CHLD\nexec \"$@\"\n");
+    std::vector<std::string> argv = {wrapper, ALHAZEN_CLI_PATH, "verify", dataset, "--run", prog, "--quiet"};
+    ProcessResult r = run_process(argv, "", dir, 120);
+    expect_fail(r, "the program exited with status 4\n");
+    BOOST_TEST(contains(r.out, counts(total, 0, 0, 0, 0, 0, 0)), r.out);
+    // And a correct program still passes under the same wrapper.
+    const std::string good = script("good.sh", std::string(replay_body)) + " " + dir.file("answers.txt");
+    r = run_process({wrapper, ALHAZEN_CLI_PATH, "verify", dataset, "--run", good, "--quiet"}, "", dir, 120);
+    BOOST_TEST(r.exited);
+    BOOST_TEST(r.code == 0, r.out << r.err);
+    BOOST_TEST(contains(r.out, "result: PASS\n"), r.out);
+}
+
 BOOST_AUTO_TEST_SUITE_END()

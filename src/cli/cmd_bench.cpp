@@ -31,6 +31,7 @@
 
 #include "alhazen/alhazen.hpp"
 #include "cli/app.hpp"
+#include "cli/bench_e2e.hpp"
 #include "cli/command.hpp"
 #include "core/number_text.hpp"
 #include "core/parallel.hpp"
@@ -46,9 +47,11 @@ constexpr std::uint64_t max_reps = 1000;
 
 const char* const bench_text =
     "Usage: alhazen bench [OPTIONS]\n"
+    "       alhazen bench --end-to-end [FILE] [OPTIONS]   (see 'alhazen bench --end-to-end --help')\n"
     "\n"
     "Measures the seed's method (double, Ferrari), fast, certified and exact on a\n"
-    "fixed seeded workload per dataset family and prints one table.\n";
+    "fixed seeded workload per dataset family and prints one table.  --end-to-end\n"
+    "measures the whole program instead (solve run as a child process).\n";
 
 const char* const bench_epilog = "Exit status: 0 measured and written; 1 a write error; 2 usage error.\n";
 
@@ -149,6 +152,8 @@ std::string json_row(const Row& r) {
 enum class BenchFormat { text, json };
 
 int run(int argc, char** argv) {
+    for (int i = 1; i < argc && std::strcmp(argv[i], "--") != 0; ++i)
+        if (std::strcmp(argv[i], "--end-to-end") == 0) return run_bench_end_to_end(argc, argv);
     std::uint64_t count = 4000, exact_count = 100, reps = 5, seed = 1;
     unsigned threads = 0;
     std::string fam_list = "all", output = "-";

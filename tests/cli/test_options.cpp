@@ -458,3 +458,48 @@ BOOST_AUTO_TEST_CASE(verify_has_no_numbers_option) {
     BOOST_TEST(r.code == 2);
     BOOST_TEST(r.err == usage_line("verify", "unknown option '--numbers'"));
 }
+
+// bench --end-to-end (docs/paths.md, "End-to-end benchmark") on a tiny
+// generated input: every run of the report happened (8 configurations of
+// the main table, each on the 1000 records asked for), the figures are
+// positive, its temporary files are removed, and its own usage errors
+// follow the convention.  (Only the shape is tested: the figures are timings.)
+BOOST_AUTO_TEST_CASE(bench_end_to_end_report) {
+    TempDir dir;
+    const std::string tmp = dir.path + "/tmp";
+    BOOST_REQUIRE(::mkdir(tmp.c_str(), 0700) == 0);
+    ::setenv("TMPDIR", tmp.c_str(), 1);  // the children inherit it
+    const Run r = run(dir, {"bench", "--end-to-end", "--count", "1000", "--format", "json"});
+    ::unsetenv("TMPDIR");
+    BOOST_TEST_REQUIRE(r.code == 0, r.err);
+    BOOST_TEST(r.err.empty());
+    std::istringstream lines(r.out);
+    std::string line;
+    int runs = 0, kernel = 0, dec = 0, rss = 0;
+    while (std::getline(lines, line)) {
+        if (starts_with(line, "{\"kind\": \"run\"")) {
+            ++runs;
+            BOOST_TEST(contains(line, "\"records\": 1000,"));
+            BOOST_TEST(!contains(line, "\"records_per_s\": 0,"));
+        }
+        kernel += starts_with(line, "{\"kind\": \"kernel\", \"records\": 1000,");
+        dec += starts_with(line, "{\"kind\": \"decimal_vs_hex\", \"records\": 1000,");
+        rss += starts_with(line, "{\"kind\": \"peak_rss\", \"records\": [100, 1000]");
+    }
+    BOOST_TEST(runs == 8);
+    BOOST_TEST(kernel == 1);
+    BOOST_TEST(dec == 1);
+    BOOST_TEST(rss == 1);
+    DIR* d = ::opendir(tmp.c_str());
+    BOOST_REQUIRE(d != nullptr);
+    int entries = 0;
+    while (const dirent* e = ::readdir(d)) entries += std::strcmp(e->d_name, ".") != 0 && std::strcmp(e->d_name, "..") != 0;
+    ::closedir(d);
+    BOOST_TEST(entries == 0);
+    const Run few = run(dir, {"bench", "--end-to-end", "--count", "999"});
+    BOOST_TEST(few.code == 2);
+    BOOST_TEST(few.err == usage_line("bench", "--count must be an integer from 1000 to 100000000, got '999'"));
+    const Run text = run(dir, {"bench", "--end-to-end", dir.path + "/no_such_file"});
+    BOOST_TEST(text.code == 1);
+    BOOST_TEST(contains(text.err, "no_such_file"));
+}

@@ -23,12 +23,20 @@
 // beyond the largest finite double get the nearest finite double, ±DBL_MAX
 // (such a Number is never is_double()).
 //
-// Fast path (no allocation): a hex float or decimal whose digits fit in 64
-// bits is first tried in integer arithmetic; when the value is provably a
-// binary64 value (hex: odd part of M 2^E has <= 53 bits and E in range;
-// decimal M 10^-k: 5^k divides M, then the same test), it is returned as
-// Number(double) directly.  Everything else takes the exact GMP path above,
-// so both paths agree by construction on the values the fast one accepts.
+// Fast path (no allocation, no GMP; core::read_binary64, also called by the
+// record reader): a hex float of at most 16 significant hex digits, or in
+// exact mode a decimal of at most 19 significant digits, is read with a
+// 256-entry digit table into a 64-bit integer M and an exponent; when the
+// value is provably a binary64 value (hex: odd part of M 2^E has <= 53 bits
+// and E in range; decimal M 10^-k: 5^k divides M, then the same test; see
+// fast_magnitude) the double is built from its bit fields.  In binary64 mode
+// a decimal is fast_float's (below).  Everything else takes the exact GMP
+// path above, never a silent rounding: a hex float of more than 53
+// significant bits or out of range, more digits, a decimal that is not a
+// binary64 value in exact mode (its canonical rational text is the Number,
+// which the exact solver needs, so an mpq is built), rationals and every
+// error (so the messages are the exact parser's).  Both paths agree by
+// construction on the values the fast one accepts (a zero is +0 on both).
 //
 // Limits: at most max_number_chars characters; the written exponent E (or
 // P) must satisfy |E| <= 100000 ("exponent out of range"), so that
@@ -59,9 +67,11 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <string>
 
 #include "alhazen/types.hpp"
+#include "core/number_text.hpp"
 
 namespace alhazen {
 
@@ -282,71 +292,126 @@ double nearest_double(const mpq_class& value, bool& exact, bool& overflow) {
     return sign * std::ldexp(m.get_d(), static_cast<int>(k));
 }
 
-// Returns true and sets d when m * 2^e (m > 0) is exactly a binary64 value.
-bool dyadic_double(std::uint64_t m, long e, double& d) {
-    while ((m & 1u) == 0) {
-        m >>= 1;
-        ++e;
+// The 256-entry digit table of the allocation-free reader: the value of a
+// hexadecimal digit (so also of a decimal one), 0xFF for any other byte.
+struct DigitTable {
+    unsigned char v[256];
+    constexpr DigitTable() : v() {
+        for (int c = 0; c < 256; ++c) v[c] = 0xFF;
+        for (int c = '0'; c <= '9'; ++c) v[c] = static_cast<unsigned char>(c - '0');
+        for (int c = 'a'; c <= 'f'; ++c) v[c] = static_cast<unsigned char>(c - 'a' + 10);
+        for (int c = 'A'; c <= 'F'; ++c) v[c] = static_cast<unsigned char>(c - 'A' + 10);
     }
-    int len = 64 - __builtin_clzll(m);
-    if (len > 53 || e < -1074 || e + len - 1 > 1023) return false;
-    d = std::ldexp(static_cast<double>(m), static_cast<int>(e));
+};
+constexpr DigitTable digit_table{};
+inline unsigned digit_of(char c) noexcept { return digit_table.v[static_cast<unsigned char>(c)]; }
+
+// Returns true and sets d when m * 2^e (m > 0) is exactly a binary64 value:
+// with m = m' 2^z (m' odd), the value is a binary64 value iff m' < 2^53,
+// its quantum 2^(e+z) >= 2^-1074 and its top bit 2^(e+z+len-1) <= 2^1023
+// (len the bit length of m').  The double is built from its fields, no
+// rounding anywhere: normal (top exponent t >= -1022): biased exponent
+// t + 1023 and the 52 bits below m's top bit; subnormal: exponent field 0
+// and the field m' 2^(e+z+1074) (< 2^52 because t < -1022).
+bool dyadic_double(std::uint64_t m, long e, double& d) noexcept {
+    const int z = __builtin_ctzll(m);
+    m >>= z;
+    e += z;
+    const int len = 64 - __builtin_clzll(m);
+    const long t = e + len - 1;
+    if (len > 53 || e < -1074 || t > 1023) return false;
+    std::uint64_t bits;
+    if (t >= -1022)
+        bits = (static_cast<std::uint64_t>(t + 1023) << 52) | ((m << (53 - len)) & ((std::uint64_t(1) << 52) - 1));
+    else
+        bits = m << (e + 1074);
+    std::memcpy(&d, &bits, sizeof d);
     return true;
 }
 
-// The allocation-free attempt: returns true and sets d (the value, without
-// sign) when the magnitude text t is a plain hex float or decimal whose
-// digits fit in 64 bits and whose value is exactly a binary64 value;
-// returns false to defer to the exact path (which also reports errors).
-bool fast_double(std::string_view t, double& d) {
-    std::size_t i = 0, n = t.size();
-    bool hex = n >= 2 && t[0] == '0' && (t[1] == 'x' || t[1] == 'X');
-    if (hex) i = 2;
-    const unsigned base = hex ? 16 : 10;
-    std::uint64_t m = 0;
-    int sig = 0;       // significant digits accumulated
-    long frac = 0;     // digits after the point
-    bool point = false, any = false;
-    for (; i < n; ++i) {
-        char c = t[i];
-        unsigned v;
-        if (c >= '0' && c <= '9')
-            v = static_cast<unsigned>(c - '0');
-        else if (hex && c >= 'a' && c <= 'f')
-            v = static_cast<unsigned>(c - 'a' + 10);
-        else if (hex && c >= 'A' && c <= 'F')
-            v = static_cast<unsigned>(c - 'A' + 10);
-        else if (c == '.' && !point) {
-            point = true;
-            continue;
-        } else
-            break;
-        any = true;
-        if (m != 0 || v != 0) {
-            if (++sig > (hex ? 15 : 19)) return false;
+// Reads [digits][.digits] in base 16 (Hex) or 10 from p (no sign): the
+// significant digits (after leading zeros) into m, `sig` their count (m is
+// exact when sig <= 16 hex or 19 decimal digits), `frac` the digits after
+// the point, `any` whether there was a digit; p is left after them.
+template <bool Hex>
+void read_mantissa(const char*& p, const char* end, std::uint64_t& m, long& sig, long& frac, bool& any) noexcept {
+    constexpr unsigned base = Hex ? 16 : 10;
+    const char* const int0 = p;
+    while (p < end && *p == '0') ++p;
+    const char* s0 = p;
+    m = 0;
+    unsigned v;
+    while (p < end && (v = digit_of(*p)) < base) {
+        m = m * base + v;
+        ++p;
+    }
+    sig = p - s0;
+    any = p > int0;
+    frac = 0;
+    if (p < end && *p == '.') {
+        const char* const f0 = ++p;
+        if (sig == 0)
+            while (p < end && *p == '0') ++p;
+        s0 = p;
+        while (p < end && (v = digit_of(*p)) < base) {
             m = m * base + v;
+            ++p;
         }
-        if (point) ++frac;
+        sig += p - s0;
+        frac = p - f0;
+        any = any || p > f0;
     }
-    if (!any) return false;
-    long e = 0;
-    if (i < n) {
-        char c = t[i];
-        if (hex ? (c != 'p' && c != 'P') : (c != 'e' && c != 'E')) return false;
-        ++i;
-        bool neg = false;
-        if (i < n && (t[i] == '+' || t[i] == '-')) neg = t[i++] == '-';
-        if (i == n) return false;
-        for (; i < n; ++i) {
-            if (t[i] < '0' || t[i] > '9' || e > 100000) return false;
-            e = e * 10 + (t[i] - '0');
-        }
-        if (e > 100000) return false;
-        if (neg) e = -e;
+}
+
+// Reads an optional exponent introduced by `mark` (either case) from p to
+// the end: false (defer) when malformed, when anything follows it, or when
+// |E| > max_exponent (the exact parser's error, or its saturation).
+bool read_exponent_to_end(const char* p, const char* end, char mark, long& e) noexcept {
+    e = 0;
+    if (p == end) return true;
+    if (*p != mark && *p != mark - 'a' + 'A') return false;
+    ++p;
+    bool neg = false;
+    if (p < end && (*p == '+' || *p == '-')) neg = *p++ == '-';
+    if (p == end) return false;
+    for (; p < end; ++p) {
+        const unsigned v = static_cast<unsigned>(static_cast<unsigned char>(*p)) - '0';
+        if (v > 9 || e > max_exponent) return false;
+        e = e * 10 + static_cast<long>(v);
     }
-    if (m == 0) return false;  // zero: the exact path (canonical +0)
-    if (hex) return dyadic_double(m, e - 4 * frac, d);
-    long net = e - frac;
+    if (e > max_exponent) return false;
+    if (neg) e = -e;
+    return true;
+}
+
+// The allocation-free reading of the magnitude text t (no sign; a hex
+// float when Hex, after its "0x"): true and d set (+0 for a zero) when t is
+// a plain hex float or decimal whose value is exactly a binary64 value,
+// found by integer arithmetic; false to defer to the exact path (which also
+// reports every error).
+//   hex float M 16^-f 2^P: at most 16 significant hex digits (M < 2^64),
+//     then dyadic_double(M, P - 4f);
+//   decimal M 10^(E-f), at most 19 significant digits (M < 10^19 < 2^64):
+//     net = E - f >= 0: M 10^net while it fits in 64 bits, then
+//     dyadic_double(M 10^net, 0); net < 0: the value M 2^net / 5^-net is
+//     dyadic iff 5^-net divides M (5 is prime to 2), checked for -net <=
+//     27 (5^27 < 2^63); then dyadic_double(M / 5^-net, net).
+template <bool Hex>
+bool fast_magnitude(std::string_view t, double& d) noexcept {
+    const char* p = t.data() + (Hex ? 2 : 0);
+    const char* const end = t.data() + t.size();
+    std::uint64_t m = 0;
+    long sig = 0, frac = 0, e = 0;
+    bool any = false;
+    read_mantissa<Hex>(p, end, m, sig, frac, any);
+    if (!any || sig > (Hex ? 16 : 19)) return false;
+    if (!read_exponent_to_end(p, end, Hex ? 'p' : 'e', e)) return false;
+    if (m == 0) {
+        d = 0.0;  // the exact path's value 0 (canonical +0), for either sign
+        return true;
+    }
+    if (Hex) return dyadic_double(m, e - 4 * frac, d);
+    const long net = e - frac;
     if (net >= 0) {
         for (long k = 0; k < net; ++k) {
             if (m > UINT64_MAX / 10) return false;
@@ -354,7 +419,7 @@ bool fast_double(std::string_view t, double& d) {
         }
         return dyadic_double(m, 0, d);
     }
-    if (net < -27) return false;  // 5^27 < 2^63
+    if (net < -27) return false;
     std::uint64_t five = 1;
     for (long k = 0; k < -net; ++k) five *= 5;
     if (m % five != 0) return false;
@@ -384,12 +449,7 @@ NumberParse parse_binary64(std::string_view rest, bool neg) {
         }
         // Not the whole field: the exact parser names the syntax error.
     }
-    double fast = 0.0;
-    if (rest.size() <= 64 && fast_double(rest, fast)) {
-        r.value = Number(neg ? -fast : fast);
-        r.ok = true;
-        return r;
-    }
+    // (The allocation-free reader, core::read_binary64, was tried first.)
     Parser p{rest, 0, {}, true};
     mpq_class value;
     if (!p.magnitude(value)) {
@@ -409,10 +469,45 @@ NumberParse parse_binary64(std::string_view rest, bool neg) {
 
 }  // namespace
 
+namespace core {
+
+bool read_binary64(std::string_view text, NumberMode mode, double& d) noexcept {
+    if (text.empty() || text.size() > max_number_chars) return false;
+    bool neg = false;
+    if (text[0] == '+' || text[0] == '-') {
+        neg = text[0] == '-';
+        text.remove_prefix(1);
+    }
+    if (text.empty()) return false;
+    const bool hex = text.size() >= 2 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X');
+    double mag = 0.0;
+    if (hex) {
+        if (!fast_magnitude<true>(text, mag)) return false;
+    } else if (mode == NumberMode::binary64) {
+        // The decimal reading of parse_binary64 (file comment); an
+        // infinity is the overflow error, reported there.
+        if (!is_digit(text[0]) && text[0] != '.') return false;
+        const auto res = fast_float::from_chars(text.data(), text.data() + text.size(), mag);
+        if (res.ec != std::errc() || res.ptr != text.data() + text.size() || std::isinf(mag)) return false;
+    } else if (!fast_magnitude<false>(text, mag)) {
+        return false;
+    }
+    d = mag == 0.0 ? 0.0 : (neg ? -mag : mag);  // -0 is the value 0
+    return true;
+}
+
+}  // namespace core
+
 NumberParse parse_number(std::string_view text) { return parse_number(text, NumberMode::exact); }
 
 NumberParse parse_number(std::string_view text, NumberMode mode) {
     NumberParse r;
+    double fast = 0.0;
+    if (core::read_binary64(text, mode, fast)) {
+        r.value = Number(fast);
+        r.ok = true;
+        return r;
+    }
     if (text.empty()) {
         r.error = "empty field";
         return r;
@@ -443,12 +538,6 @@ NumberParse parse_number(std::string_view text, NumberMode mode) {
         return r;
     }
     if (mode == NumberMode::binary64) return parse_binary64(rest, neg);
-    double fast = 0.0;
-    if (rest.size() <= 64 && fast_double(rest, fast)) {
-        r.value = Number(neg ? -fast : fast);
-        r.ok = true;
-        return r;
-    }
     mpq_class value;
     if (!p.magnitude(value)) {
         r.error = p.error;

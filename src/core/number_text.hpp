@@ -25,6 +25,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "alhazen/types.hpp"
 
@@ -34,6 +35,14 @@ __extension__ typedef __int128 i128;
 
 /// The most characters write_hex_double and write_shortest_decimal write.
 inline constexpr std::size_t max_double_text = 32;
+
+/// The allocation-free reading of one numeric field (no GMP; file comment of
+/// number_parse.cpp): returns true and sets d when `text`, read in `mode`, is
+/// a number parse_number(text, mode) gives as the binary64 value d (+0 for
+/// any zero); false when the exact parser must decide (a value that is not a
+/// binary64 value in exact mode, a hex float of more than 53 significant
+/// bits or of more than 16 significant hex digits, a rational, any error).
+bool read_binary64(std::string_view text, NumberMode mode, double& d) noexcept;
 
 /// Returns the signed count of binary64 values from 0 to d: +0 and -0 are 0,
 /// the smallest subnormal 1, -x is -ordinal(x), +inf one above DBL_MAX;

@@ -27,6 +27,8 @@
 
 #include "formats/record_reader.hpp"
 
+#include "core/number_text.hpp"
+
 namespace alhazen::formats {
 
 namespace {
@@ -104,8 +106,27 @@ void make_record(const std::string_view* fields, std::size_t count, std::uint64_
         rec.error = where() + "expected 6 or 10 fields (sx sy sz lx ly lz [cx cy cz r]), got " + std::to_string(count);
         return;
     }
+    // The common case: six or ten binary64 fields read without allocation
+    // (core::read_binary64; parse_number gives the same Numbers).
+    double d[max_fields];
+    std::size_t k = 0;
+    while (k < count && core::read_binary64(fields[k], mode, d[k])) ++k;
+    if (k == count) {
+        rec.query.s = {Number(d[0]), Number(d[1]), Number(d[2])};
+        rec.query.l = {Number(d[3]), Number(d[4]), Number(d[5])};
+        if (count == 10) {
+            rec.query.center = {Number(d[6]), Number(d[7]), Number(d[8])};
+            rec.query.radius = Number(d[9]);
+        } else {
+            rec.query.center = {Number(0.0), Number(0.0), Number(0.0)};
+            rec.query.radius = Number(1.0);
+        }
+        rec.ok = true;
+        return;
+    }
     Number v[max_fields];
-    for (std::size_t i = 0; i < count; ++i) {
+    for (std::size_t i = 0; i < k; ++i) v[i] = Number(d[i]);
+    for (std::size_t i = k; i < count; ++i) {
         NumberParse p = parse_number(fields[i], mode);
         if (!p.ok) {
             rec.error = where() + "field " + std::to_string(i + 1) + " (" + field_names[i] + ") " +
@@ -247,42 +268,48 @@ bool parse_record_line(std::string_view text, std::uint64_t line, NumberMode mod
     if (i == n || b[i] == '#') return false;  // blank or comment line
     // The separator rules of LineState::feed, on views of the line.
     std::string_view f[max_fields];
-    std::size_t count = 0, start = 0;
-    bool in_field = false, comma_pending = false;
-    auto close = [&](std::size_t end) {
-        if (count <= max_fields) {
-            std::size_t len = end - start;
-            if (len > max_number_chars + 1) len = max_number_chars + 1;  // what LineState keeps
-            f[count - 1] = std::string_view(b + start, len);
+    std::size_t count = 0;
+    bool comma_pending = false;
+    // One table lookup per byte: 0 a field byte, 1 a blank, 2 a comma.
+    static constexpr struct ByteClass {
+        unsigned char v[256];
+        constexpr ByteClass() : v() {
+            v[static_cast<unsigned char>(' ')] = v[static_cast<unsigned char>('\t')] = 1;
+            v[static_cast<unsigned char>('\r')] = 1;
+            v[static_cast<unsigned char>(',')] = 2;
         }
-    };
-    for (; i < n; ++i) {
-        const char c = b[i];
-        if (c == ',') {
-            if (in_field) {
-                close(i);
-                in_field = false;
-            } else if (comma_pending || count == 0) {
-                ++count;  // an empty field
+    } cls{};
+    while (i < n) {
+        const unsigned k = cls.v[static_cast<unsigned char>(b[i])];
+        if (k == 0) {  // a field: to the next blank or comma
+            const std::size_t start = i++;
+            while (i < n && cls.v[static_cast<unsigned char>(b[i])] == 0) ++i;
+            if (++count <= max_fields) {
+                std::size_t len = i - start;
+                if (len > max_number_chars + 1) len = max_number_chars + 1;  // what LineState keeps
+                f[count - 1] = std::string_view(b + start, len);
+            }
+            comma_pending = false;
+            continue;
+        }
+        if (k == 2) {
+            // A comma after a comma (blanks between) or at the line's start
+            // delimits an empty field; one after a field does not.
+            if (comma_pending || count == 0) {
+                ++count;
                 if (count <= max_fields) f[count - 1] = std::string_view();
             }
             comma_pending = true;
-        } else if (is_blank(c)) {
-            if (in_field) close(i);
-            in_field = false;
-        } else if (!in_field) {
-            ++count;
-            start = i;
-            in_field = true;
-            comma_pending = false;
         }
+        ++i;
     }
-    if (in_field) close(n);
     if (comma_pending) {
         ++count;  // trailing comma: an empty last field
         if (count <= max_fields) f[count - 1] = std::string_view();
     }
-    if (header_views(f, count)) {
+    // A header's first field spells sx (is_header_fields): it starts with 's',
+    // 'S' or '"', which no number does.
+    if (count && !f[0].empty() && (f[0][0] == 's' || f[0][0] == 'S' || f[0][0] == '"') && header_views(f, count)) {
         if (header_allowed) {
             header = true;
             return false;

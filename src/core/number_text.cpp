@@ -18,6 +18,16 @@ namespace alhazen::core {
 namespace {
 
 constexpr char hexdigits[] = "0123456789abcdef";
+// The two hex digits of every byte, high digit first ("000102...ff").
+constexpr struct HexPairs {
+    char v[512];
+    constexpr HexPairs() : v() {
+        for (int b = 0; b < 256; ++b) {
+            v[2 * b] = hexdigits[b >> 4];
+            v[2 * b + 1] = hexdigits[b & 15];
+        }
+    }
+} hex_pairs{};
 
 char* put(char* p, const char* s) noexcept {
     while (*s) *p++ = *s++;
@@ -123,23 +133,31 @@ char* write_hex_dyadic(char* p, bool neg, u128 u, int e) noexcept {
     if (f <= 0) {
         *p++ = hexdigits[static_cast<unsigned>(u << (-f))];
     } else {
-        // Digits of u 2^pad (lead digit then nd fraction digits), least
-        // significant first, from three words (u 2^pad may need 131 bits).
+        // Digits of V = u 2^pad (lead digit then nd fraction digits; V may
+        // need 131 bits): the words lo, hi, top of V written right-aligned
+        // into tmp two digits per table lookup, the last `total` kept.
         const int nd = (f + 3) / 4, pad = 4 * nd - f;
-        unsigned long long lo = static_cast<unsigned long long>(u << pad);
-        unsigned long long hi = static_cast<unsigned long long>((u << pad) >> 64);
-        unsigned long long top = pad ? static_cast<unsigned long long>(u >> (128 - pad)) : 0;
-        char tmp[40];
+        const unsigned long long lo = static_cast<unsigned long long>(u << pad);
+        const unsigned long long hi = static_cast<unsigned long long>((u << pad) >> 64);
+        const unsigned long long top = pad ? static_cast<unsigned long long>(u >> (128 - pad)) : 0;
         const int total = nd + 1;
-        for (int i = total - 1; i >= 0; --i) {
-            tmp[i] = hexdigits[lo & 15];
-            lo = (lo >> 4) | (hi << 60);
-            hi = (hi >> 4) | (top << 60);
-            top >>= 4;
-        }
+        char digits[40];
+        char* q = digits + sizeof digits;
+        auto put16 = [&q](unsigned long long w) {
+            for (int k = 0; k < 8; ++k) {
+                q -= 2;
+                std::memcpy(q, &hex_pairs.v[2 * (w & 255)], 2);
+                w >>= 8;
+            }
+        };
+        put16(lo);
+        if (total > 16) put16(hi);
+        if (total > 32) *--q = hexdigits[top & 15];
+        const char* tmp = digits + sizeof digits - total;
         *p++ = tmp[0];
         *p++ = '.';
-        for (int i = 1; i < total; ++i) *p++ = tmp[i];
+        std::memcpy(p, tmp + 1, static_cast<std::size_t>(total - 1));
+        p += total - 1;
     }
     *p++ = 'p';
     *p++ = e4 < 0 ? '-' : '+';

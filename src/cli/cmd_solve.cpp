@@ -73,7 +73,26 @@ public:
             }
             if (r.ok) {
                 try {
-                    s.result = solve(r.query, opt_.path, opt_.solve, &s.stats);
+                    if (opt_.path == Path::fast) {
+                        // What solve(q, Path::fast) returns, without building and
+                        // moving a whole Result per record: the record's inputs are
+                        // binary64 (checked above), and s.result is only ever given
+                        // a classification and n on this path (its other members
+                        // keep their defaults).
+                        const Query& q = r.query;
+                        DoubleQuery d;
+                        for (int k = 0; k < 3; ++k) {
+                            d.s[k] = q.s[k].as_double();
+                            d.l[k] = q.l[k].as_double();
+                            d.center[k] = q.center[k].as_double();
+                        }
+                        d.radius = q.radius.as_double();
+                        const FastResult f = solve_fast(d);
+                        s.result.classification = f.classification;
+                        s.result.n = f.n;
+                    } else {
+                        s.result = solve(r.query, opt_.path, opt_.solve, &s.stats);
+                    }
                 } catch (...) {
                     // This record's outcome only, as in solve_batch (docs/threads.md,
                     // "Batch outcomes"): an error record naming the line.

@@ -29,6 +29,13 @@ check_include_file_cxx(fast_float/fast_float.h ALHAZEN_HAVE_FAST_FLOAT)
 if(NOT ALHAZEN_HAVE_FAST_FLOAT)
   message(FATAL_ERROR "fast_float/fast_float.h not found: install libfast-float-dev (scripts/install-deps.sh)")
 endif()
+# xxHash (Debian libxxhash-dev, used header-only: XXH_INLINE_ALL in
+# src/datasets/checksum.cpp, so neither the build nor the installed library
+# links libxxhash): the XXH3-64 checksum of dataset manifests.
+check_include_file_cxx(xxhash.h ALHAZEN_HAVE_XXHASH)
+if(NOT ALHAZEN_HAVE_XXHASH)
+  message(FATAL_ERROR "xxhash.h not found: install libxxhash-dev (scripts/install-deps.sh)")
+endif()
 
 # --- Common compile options ---------------------------------------------------
 # The floating-point flags the error bounds rely on are stated and checked in

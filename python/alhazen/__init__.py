@@ -338,7 +338,7 @@ def generate_file(file, families=None, count=1000, seed=1, shard=(1, 1), *, form
     """Writes shard k of n of the dataset to `file` (the bytes of `alhazen generate --shard k/n`).
 
     The file is written to file + ".tmp" and renamed on success; returns a
-    summary dict (first, end, total_records, bytes, checksum = FNV-1a 64,
+    summary dict (first, end, total_records, bytes, checksum = XXH3-64 as an integer,
     errors).  Shards 1..n concatenate byte for byte to the unsharded file.
     """
     import os  # noqa: PLC0415

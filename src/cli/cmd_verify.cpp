@@ -53,7 +53,8 @@ const char* const verify_text =
     "per record 'sx sy sz lx ly lz cx cy cz r', its stdout must give one answer per line.\n"
     "\n"
     "With --check-manifest: checks that DATA (default: the manifest's data_file, next to\n"
-    "the manifest) has the manifest's byte count, record count and FNV-1a 64 checksum.\n";
+    "the manifest) has the manifest's byte count, record count and checksum (XXH3-64, the\n"
+    "value 'xxhsum -H3 DATA' prints; FNV-1a 64 in version 1 manifests).\n";
 
 const char* const verify_epilog =
     "Verdict: FAIL when a record has no answer (unless --allow-missing), when an answer is\n"

@@ -7,7 +7,8 @@
 // solves its chunk's queries (record G is a pure function of (seed, family,
 // G mod count), so workers share nothing but the pool's counter) and formats
 // them into the chunk's own text buffer.  A helper thread of the pool writes
-// batch b (chunks in order) and folds its bytes into the FNV-1a checksum
+// batch b (chunks in order) and folds its bytes into the XXH3-64 checksum
+// (checksum.hpp: a streaming hash of the bytes in output order)
 // while the workers compute batch b+1; at most two batches of text exist at
 // any time, so memory does not grow with the record count.  The output
 // bytes depend only on the options, never on the thread count, the chunk
@@ -26,6 +27,7 @@
 #include <stdexcept>
 
 #include "core/parallel.hpp"
+#include "datasets/checksum.hpp"
 #include "datasets/dataset_record.hpp"
 #include "datasets/fast_format.hpp"
 
@@ -140,14 +142,6 @@ private:
 
 const char* to_string(DataFormat f) noexcept { return f == DataFormat::csv ? "csv" : "jsonl"; }
 
-std::uint64_t fnv1a_update(std::uint64_t h, const char* data, std::size_t n) noexcept {
-    for (std::size_t i = 0; i < n; ++i) {
-        h ^= static_cast<unsigned char>(data[i]);
-        h *= 0x100000001b3ULL;
-    }
-    return h;
-}
-
 void shard_range(std::uint64_t total, std::uint64_t k, std::uint64_t n, std::uint64_t& first, std::uint64_t& end) {
     __extension__ typedef unsigned __int128 u128;
     first = static_cast<std::uint64_t>(static_cast<u128>(total) * (k - 1) / n);
@@ -185,14 +179,14 @@ GenerateSummary generate(const GenerateOptions& opt_in, std::FILE* out, const Pr
         for (std::size_t i = 0; i < s.families.size(); ++i) t.counts[i].c.family = s.families[i].family;
     }
 
-    std::uint64_t h = fnv1a_init;
+    Xxh3Stream h;
     auto write = [&](const std::string& text) {
         if (s.write_failed || text.empty()) return;
         if (std::fwrite(text.data(), 1, text.size(), out) != text.size()) {
             s.write_failed = true;
             return;
         }
-        h = fnv1a_update(h, text.data(), text.size());
+        h.update(text.data(), text.size());
         s.bytes += text.size();
     };
     if (opt.format == DataFormat::csv && opt.shard_k == 1) {
@@ -242,7 +236,7 @@ GenerateSummary generate(const GenerateOptions& opt_in, std::FILE* out, const Pr
             s.families[i].errors += t.counts[i].c.errors;
         }
     }
-    s.checksum = h;
+    s.checksum = h.digest();
     s.seconds = seconds_between(start, Clock::now());
     return s;
 }

@@ -54,7 +54,7 @@ struct GenerateSummary {
     std::uint64_t total_records = 0;  ///< T, of the whole dataset
     std::uint64_t first = 0, end = 0; ///< this shard's global range [first, end)
     std::uint64_t bytes = 0;          ///< bytes written
-    std::uint64_t checksum = 0;       ///< FNV-1a 64 of the bytes written
+    std::uint64_t checksum = 0;       ///< XXH3-64 of the bytes written (checksum.hpp; `xxhsum -H3`)
     std::vector<FamilyCounts> families;
     CertifiedStats stats;
     std::uint64_t errors = 0;
@@ -70,14 +70,9 @@ void shard_range(std::uint64_t total, std::uint64_t k, std::uint64_t n, std::uin
 using ProgressFn = std::function<void(std::uint64_t done, std::uint64_t total)>;
 
 /// Generates the records of shard opt.shard_k/opt.shard_n and writes them to
-/// `out` in order, returning counts and the FNV-1a 64 checksum of exactly
-/// the bytes written; every record carries the certified answer (the answer
+/// `out` in order, returning counts and the XXH3-64 checksum of exactly
+/// the bytes written (hashed as they are written, never re-read); every record carries the certified answer (the answer
 /// of opt.path).  Throws std::invalid_argument on inconsistent options.
 GenerateSummary generate(const GenerateOptions& opt, std::FILE* out, const ProgressFn& progress = {});
-
-/// Returns the FNV-1a 64 hash of `n` bytes continuing from `h`
-/// (start with fnv1a_init).
-inline constexpr std::uint64_t fnv1a_init = 0xcbf29ce484222325ULL;
-std::uint64_t fnv1a_update(std::uint64_t h, const char* data, std::size_t n) noexcept;
 
 }  // namespace alhazen::datasets

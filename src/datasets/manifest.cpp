@@ -1,16 +1,20 @@
 // The dataset manifest (docs/datasets.md, "Manifest"): one JSON object
 // describing a generated file — schema and tool version, format, seed,
 // records per family, bits, path, shard and its global record range, counts
-// per family (records and statuses), bytes and the FNV-1a 64 checksum of the
-// data file, and the certified path's counters.  Written with the formats
+// per family (records and statuses), bytes and the XXH3-64 checksum of the
+// data file (checksum.hpp; manifest version 2), and the certified path's
+// counters.  Written with the formats
 // component's JSON quoting; numbers that may exceed 2^53 are JSON integers
 // (exact in the text; readers that map JSON numbers to doubles may round
 // counts above 2^53, which no realistic run reaches).
 // The checking side (manifest.hpp): parse_manifest validates the fields
-// --check-manifest uses (schema, format, shard.k, bytes, records, checksum
-// algorithm and value); files are opened only after stat says what they
-// are (a directory or a device is refused before any read);
-// check_manifest compares and writes the report.
+// --check-manifest uses (manifest_version, schema, format, shard, bytes,
+// records, checksum algorithm and value); version 1 manifests (FNV-1a 64,
+// no manifest_version) are checked with their own algorithm; files are
+// opened only after stat says what they are (a directory or a device is
+// refused before any read); compute_data_facts reads the data file once in
+// 1 MiB blocks (hash and newline count by memchr); check_manifest compares
+// and writes the report.
 #include "datasets/manifest.hpp"
 
 #include <fcntl.h>
@@ -22,6 +26,7 @@
 #include <cstring>
 #include <vector>
 
+#include "datasets/checksum.hpp"
 #include "datasets/dataset_record.hpp"
 #include "datasets/generate.hpp"
 #include "datasets/json_read.hpp"
@@ -30,12 +35,6 @@
 namespace alhazen::datasets {
 
 namespace {
-
-std::string hex64(std::uint64_t v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
-    return buf;
-}
 
 bool uint_text(const std::string& t, std::uint64_t& out) {
     // Every uint64 (up to 20 digits; the writer prints them exactly).
@@ -71,6 +70,13 @@ bool parse_manifest(std::string_view text, ManifestInfo& out, std::string& error
     if (!parse_json(text, m, error)) return error = "not JSON: " + error, false;
     if (!m.is_object()) return error = "not a JSON object", false;
     out = ManifestInfo{};
+    if (const JsonValue* mv = m.find("manifest_version")) {
+        if (!uint_field(mv, out.version)) return error = "field 'manifest_version' is not an integer", false;
+        if (out.version != 1 && out.version != 2)
+            return error = "unsupported manifest_version " + std::to_string(out.version) +
+                           " (this version reads manifest versions 1 and 2)",
+                   false;
+    }
     if (!uint_field(m.find("schema"), out.schema)) return error = "field 'schema' missing or not an integer", false;
     if (out.schema != static_cast<std::uint64_t>(dataset_schema_version))
         return error = "unsupported schema version " + std::to_string(out.schema) + " (this version reads schema " +
@@ -87,14 +93,30 @@ bool parse_manifest(std::string_view text, ManifestInfo& out, std::string& error
     const JsonValue* shard = m.find("shard");
     if (!shard || !shard->is_object() || !uint_field(shard->find("k"), out.shard_k) || out.shard_k == 0)
         return error = "field 'shard.k' missing or not a positive integer", false;
+    if (const JsonValue* n = shard->find("n")) {
+        std::uint64_t first = 0, end = 0;
+        if (!uint_field(n, out.shard_n) || out.shard_n < out.shard_k)
+            return error = "field 'shard.n' is not an integer >= shard.k", false;
+        if (!uint_field(shard->find("first_index"), first) || !uint_field(shard->find("end_index"), end) || end < first)
+            return error = "field 'shard.first_index' or 'shard.end_index' missing or not an ascending integer pair", false;
+        out.first_index = first;
+        out.end_index = end;
+    }
     if (!uint_field(m.find("bytes"), out.bytes)) return error = "field 'bytes' missing or not an integer", false;
     if (!uint_field(m.find("records"), out.records)) return error = "field 'records' missing or not an integer", false;
     const JsonValue* sum = m.find("checksum");
     if (!sum || !sum->is_object()) return error = "field 'checksum' missing or not an object", false;
     const JsonValue* alg = sum->find("algorithm");
     if (!alg || !alg->is_string()) return error = "field 'checksum.algorithm' missing or not a string", false;
-    if (alg->text != "fnv1a64")
-        return error = "unknown checksum algorithm " + formats::json_quote(alg->text) + " (this version knows \"fnv1a64\")",
+    if (alg->text != "fnv1a64" && alg->text != "xxh3_64")
+        return error = "unknown checksum algorithm " + formats::json_quote(alg->text) +
+                       " in field 'checksum.algorithm' (this version knows \"xxh3_64\" and \"fnv1a64\")",
+               false;
+    const char* const wanted = out.version == 1 ? "fnv1a64" : "xxh3_64";
+    if (alg->text != wanted)
+        return error = "field 'checksum.algorithm' is " + formats::json_quote(alg->text) + ", but manifest_version " +
+                       std::to_string(out.version) + " uses \"" + wanted + "\"" +
+                       (out.version == 1 ? " (no 'manifest_version' field means version 1)" : ""),
                false;
     out.checksum_algorithm = alg->text;
     const JsonValue* val = sum->find("value");
@@ -117,11 +139,11 @@ std::string input_file_problem(const std::string& path, bool allow_stream) {
 
 namespace {
 
-// Reads `fd` to its end in 64 KiB chunks (EINTR retried), giving each to
+// Reads `fd` to its end in 1 MiB chunks (EINTR retried), giving each to
 // sink(data, n) until it returns false; returns "" or the reason a read failed.
 template <class Sink>
 std::string read_chunks(int fd, Sink sink) {
-    std::vector<char> buf(std::size_t{1} << 16);
+    std::vector<char> buf(std::size_t{1} << 20);
     for (;;) {
         ssize_t r = ::read(fd, buf.data(), buf.size());
         if (r < 0 && errno == EINTR) continue;
@@ -161,24 +183,35 @@ bool read_small_file(const std::string& path, std::size_t limit, std::string& ou
     return true;
 }
 
-bool compute_data_facts(const std::string& path, const std::string& format, std::uint64_t shard_k, DataFacts& out,
-                        std::string& error) {
+bool compute_data_facts(const std::string& path, const std::string& format, std::uint64_t shard_k,
+                        const std::string& algorithm, DataFacts& out, std::string& error) {
     if (std::string p = input_file_problem(path, true); !p.empty() || path == "-")
         return error = p.empty() ? std::string("the data file must be named") : p, false;
     int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) return error = "cannot open data file '" + path + "': " + std::strerror(errno), false;
+    (void)::posix_fadvise(fd, 0, 0, POSIX_FADV_SEQUENTIAL);
+    const bool fnv = algorithm == "fnv1a64";
+    Xxh3Stream xxh;
     std::uint64_t h = fnv1a_init, n = 0, lines = 0;
-    bool line_has_text = false;
+    bool line_has_text = false;  // the current line (since the last '\n') has a character
     const std::string read_error = read_chunks(fd, [&](const char* data, std::size_t got) {
-        h = fnv1a_update(h, data, got);
+        if (fnv)
+            h = fnv1a_update(h, data, got);
+        else
+            xxh.update(data, got);
         n += got;
-        for (std::size_t i = 0; i < got; ++i) {
-            if (data[i] == '\n') {
-                lines += line_has_text;
-                line_has_text = false;
-            } else {
+        // Non-empty lines: a '\n' ends one when a character precedes it on its line.
+        const char* p = data;
+        const char* const e = data + got;
+        while (p < e) {
+            const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(e - p)));
+            if (!nl) {
                 line_has_text = true;
+                break;
             }
+            lines += (nl > p || line_has_text) ? 1 : 0;
+            line_has_text = false;
+            p = nl + 1;
         }
         return true;
     });
@@ -191,7 +224,7 @@ bool compute_data_facts(const std::string& path, const std::string& format, std:
     if (format == "csv" && shard_k == 1 && lines > 0) --lines;  // the header row
     out.bytes = n;
     out.records = lines;
-    out.checksum = hex64(h);
+    out.checksum = hex16(fnv ? h : xxh.digest());
     return true;
 }
 
@@ -199,6 +232,7 @@ std::string manifest_json(const GenerateOptions& opt, const GenerateSummary& s, 
     using formats::json_quote;
     auto u = [](std::uint64_t v) { return std::to_string(v); };
     std::string j = "{\n";
+    j += "  \"manifest_version\": " + std::to_string(manifest_version) + ",\n";
     j += "  \"schema\": " + std::to_string(dataset_schema_version) + ",\n";
     j += "  \"tool\": \"alhazen\",\n";
     j += "  \"tool_version\": " + json_quote(version()) + ",\n";
@@ -224,7 +258,7 @@ std::string manifest_json(const GenerateOptions& opt, const GenerateSummary& s, 
     }
     j += "  ],\n";
     j += "  \"bytes\": " + u(s.bytes) + ",\n";
-    j += "  \"checksum\": {\"algorithm\": \"fnv1a64\", \"value\": \"" + hex64(s.checksum) + "\"},\n";
+    j += "  \"checksum\": {\"algorithm\": \"xxh3_64\", \"value\": \"" + hex16(s.checksum) + "\"},\n";
     j += "  \"certified_stats\": {\"queries\": " + u(s.stats.queries) +
          ", \"classify_fallbacks\": " + u(s.stats.classify_fallbacks) +
          ", \"solve_fallbacks\": " + u(s.stats.solve_fallbacks) +
@@ -246,22 +280,34 @@ ManifestVerdict check_manifest(const std::string& manifest, std::string data, st
         data = (manifest.find('/') == std::string::npos ? "" : manifest.substr(0, manifest.rfind('/') + 1)) + base;
     }
     DataFacts facts;
-    if (!compute_data_facts(data, m.format, m.shard_k, facts, err)) return error = err, ManifestVerdict::unusable;
-    bool ok = true;
+    if (!compute_data_facts(data, m.format, m.shard_k, m.checksum_algorithm, facts, err))
+        return error = err, ManifestVerdict::unusable;
     report.clear();
+    report += "data      " + data + " (shard " + std::to_string(m.shard_k);
+    if (m.shard_n != 0)
+        report += "/" + std::to_string(m.shard_n) + ", records [" + std::to_string(m.first_index) + ", " +
+                  std::to_string(m.end_index) + ")";
+    report += ")\n";
+    std::string differ;
     auto check = [&](const char* what, const std::string& want, const std::string& got) {
         bool same = want == got;
         char buf[256];
         std::snprintf(buf, sizeof buf, "%-9s manifest %-20s file %-20s %s\n", what, want.c_str(), got.c_str(),
                       same ? "ok" : "MISMATCH");
         report += buf;
-        ok = ok && same;
+        if (!same) differ += std::string(differ.empty() ? "" : ", ") + what;
     };
     check("bytes", std::to_string(m.bytes), std::to_string(facts.bytes));
     check("records", std::to_string(m.records), std::to_string(facts.records));
     check("checksum", m.checksum_value, facts.checksum);
-    report += std::string("result: ") + (ok ? "PASS" : "FAIL") + "\n";
-    return ok ? ManifestVerdict::pass : ManifestVerdict::mismatch;
+    report += m.version == 1 ? "algorithm fnv1a64 (FNV-1a 64; manifest version 1)\n"
+                             : "algorithm xxh3_64 (XXH3-64, the value `xxhsum -H3 DATA` prints; manifest version 2)\n";
+    if (differ.empty()) {
+        report += "result: PASS\n";
+        return ManifestVerdict::pass;
+    }
+    report += "result: FAIL (" + differ + " of the data file differ from the manifest)\n";
+    return ManifestVerdict::mismatch;
 }
 
 }  // namespace alhazen::datasets

@@ -2,8 +2,9 @@
 //  - the N shards concatenate byte for byte to the unsharded output (JSONL
 //    and CSV, N up to more shards than records);
 //  - the output does not depend on threads or batch size, and is the same on
-//    every run; the summary's checksum is the FNV-1a 64 of the bytes
-//    (recomputed here from the published definition);
+//    every run; the summary's checksum is the XXH3-64 of the bytes (the
+//    one-shot XXH3 over the whole text; test_checksum.cpp checks that one
+//    against xxHash's published vectors and against xxhsum);
 //  - every record is re-checked by independent methods: its inputs are the
 //    family's case, its status and flags agree with an exact classification
 //    written in the test (exact_classify.hpp) and with the MPFR cap criterion
@@ -22,6 +23,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "datasets/checksum.hpp"
 #include "datasets/dataset_record.hpp"
 #include "datasets/exact_classify.hpp"
 #include "datasets/generate.hpp"
@@ -51,12 +53,7 @@ std::string run_generate(const GenerateOptions& opt, GenerateSummary* summary = 
     return text;
 }
 
-// FNV-1a 64 (Fowler, Noll, Vo): offset basis 14695981039346656037, prime 1099511628211.
-std::uint64_t fnv(const std::string& s) {
-    std::uint64_t h = 14695981039346656037ULL;
-    for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
-    return h;
-}
+std::uint64_t xxh3(const std::string& s) { return xxh3_64(s.data(), s.size()); }
 
 std::vector<std::string> lines_of(const std::string& text) {
     std::vector<std::string> v;
@@ -114,7 +111,7 @@ BOOST_AUTO_TEST_CASE(output_independent_of_threads_batches_and_runs) {
     GenerateOptions o = small_all_families(4);
     GenerateSummary s1;
     const std::string ref = run_generate(o, &s1);
-    BOOST_TEST(s1.checksum == fnv(ref));
+    BOOST_TEST(s1.checksum == xxh3(ref));
     BOOST_TEST(s1.bytes == ref.size());
     BOOST_TEST(s1.end - s1.first == 4 * family_count);
     for (unsigned threads : {1u, 3u})
@@ -208,9 +205,10 @@ BOOST_AUTO_TEST_CASE(cli_file_protocol_and_manifest) {
     BOOST_TEST(m.find("records")->text == "6");
     BOOST_TEST(m.find("bytes")->text == std::to_string(data.size()));
     char hex[32];
-    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv(data)));
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(xxh3(data)));
     BOOST_TEST(m.find("checksum")->find("value")->text == hex);
-    BOOST_TEST(m.find("checksum")->find("algorithm")->text == "fnv1a64");
+    BOOST_TEST(m.find("checksum")->find("algorithm")->text == "xxh3_64");
+    BOOST_TEST(m.find("manifest_version")->text == "2");
     const JsonValue* fams = m.find("families");
     BOOST_TEST_REQUIRE(fams->items.size() == 2u);
     BOOST_TEST(fams->items[0].find("name")->text == "parallel");

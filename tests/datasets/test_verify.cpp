@@ -661,7 +661,7 @@ BOOST_AUTO_TEST_CASE(check_manifest_rejects_what_it_cannot_check) {
     r = with("\"schema\": 1", "\"schema\": 99");
     BOOST_TEST(r.code == 2);
     BOOST_TEST(has(r.err, "unsupported schema version 99"), r.err);
-    r = with("fnv1a64", "md5");
+    r = with("xxh3_64", "md5");
     BOOST_TEST(r.code == 2);
     BOOST_TEST(has(r.err, "unknown checksum algorithm \"md5\""), r.err);
     r = with("\"value\": \"", "\"value\": \"zz");

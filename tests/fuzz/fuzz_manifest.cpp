@@ -3,7 +3,8 @@
 // Oracles:
 //   - an accepted manifest satisfies what the reader promises (manifest.hpp):
 //     schema == dataset_schema_version, format "jsonl" or "csv", checksum
-//     algorithm "fnv1a64" with 16 lowercase hex digits, shard k >= 1;
+//     algorithm "fnv1a64" in manifest version 1 and "xxh3_64" in version 2,
+//     with 16 lowercase hex digits, shard k >= 1 (and k <= n when n is given);
 //   - round trip: the writer's manifest_json for options and a summary built
 //     from the fuzzer bytes (seed, counts, shard, bytes, checksum, a data
 //     file name with arbitrary bytes) is accepted and gives back exactly
@@ -48,7 +49,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (parse_manifest(text, info, error)) {
         if (info.schema != static_cast<std::uint64_t>(dataset_schema_version)) fail(target, "accepted another schema");
         if (info.format != "jsonl" && info.format != "csv") fail(target, "accepted another format", info.format);
-        if (info.checksum_algorithm != "fnv1a64") fail(target, "accepted another checksum algorithm");
+        if (info.version != 1 && info.version != 2) fail(target, "accepted another manifest version");
+        if (info.checksum_algorithm != (info.version == 1 ? "fnv1a64" : "xxh3_64"))
+            fail(target, "accepted a checksum algorithm of another manifest version", info.checksum_algorithm);
+        if (info.shard_n != 0 && (info.shard_n < info.shard_k || info.end_index < info.first_index))
+            fail(target, "accepted an inconsistent shard");
         if (!lower_hex16(info.checksum_value)) fail(target, "accepted a malformed checksum value", info.checksum_value);
         if (info.shard_k < 1) fail(target, "accepted shard k = 0");
     } else if (error.empty()) {
@@ -79,7 +84,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     char hex[32];
     std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(s.checksum));
     if (back.format != to_string(opt.format) || back.shard_k != opt.shard_k || back.bytes != s.bytes ||
-        back.records != s.end - s.first || back.checksum_value != hex || back.checksum_algorithm != "fnv1a64")
+        back.records != s.end - s.first || back.checksum_value != hex || back.checksum_algorithm != "xxh3_64" ||
+        back.version != 2 || back.shard_n != opt.shard_n || back.first_index != s.first || back.end_index != s.end)
         fail(target, "the writer's manifest reads back other values", m);
     return 0;
 }

@@ -93,36 +93,114 @@ bool parse_uint(std::string_view t, std::uint64_t& out) {
     return true;
 }
 
-bool json_uint(const JsonValue& o, const char* key, std::uint64_t& out, std::string& error) {
-    const JsonValue* v = o.find(key);
-    if (!v || v->kind != JsonValue::Kind::number || !parse_uint(v->text, out)) {
+// The record's fields read from a JSON tree: R is JsonFlat::Ref (the
+// allocation-free view form, tried first) or DomRef (parse_json's tree,
+// for every text the view form declines), so both give the same record and
+// the same error for the same tree.
+struct DomRef {
+    const JsonValue* v = nullptr;
+    explicit operator bool() const noexcept { return v != nullptr; }
+    JsonValue::Kind kind() const noexcept { return v->kind; }
+    bool boolean() const noexcept { return v->boolean; }
+    std::string_view text() const noexcept { return v->text; }
+    std::size_t size() const noexcept { return v->kind == JsonValue::Kind::object ? v->members.size() : v->items.size(); }
+    bool is_string() const noexcept { return v->is_string(); }
+    bool is_array() const noexcept { return v->is_array(); }
+    bool is_object() const noexcept { return v->is_object(); }
+    DomRef item(std::size_t k) const noexcept { return DomRef{&v->items[k]}; }
+    DomRef find(std::string_view key) const noexcept { return DomRef{v->find(key)}; }
+};
+
+template <class R>
+bool json_uint(const R& o, const char* key, std::uint64_t& out, std::string& error) {
+    const R v = o.find(key);
+    if (!v || v.kind() != JsonValue::Kind::number || !parse_uint(v.text(), out)) {
         error = std::string("field '") + key + "' missing or not a non-negative integer";
         return false;
     }
     return true;
 }
 
-bool json_double(const JsonValue* v, double& out) { return v && v->is_string() && parse_double_text(v->text, out); }
+template <class R>
+bool json_double(const R& v, double& out) {
+    return v && v.is_string() && parse_double_text(v.text(), out);
+}
 
-bool json_vec(const JsonValue& o, const char* key, std::array<double, 3>& out, std::string& error) {
-    const JsonValue* v = o.find(key);
-    bool ok = v && v->is_array() && v->items.size() == 3;
-    for (int i = 0; ok && i < 3; ++i) ok = json_double(&v->items[static_cast<std::size_t>(i)], out[i]);
+template <class R>
+bool json_vec(const R& o, const char* key, std::array<double, 3>& out, std::string& error) {
+    const R v = o.find(key);
+    bool ok = v && v.is_array() && v.size() == 3;
+    for (int i = 0; ok && i < 3; ++i) ok = json_double(v.item(static_cast<std::size_t>(i)), out[i]);
     if (!ok) error = std::string("field '") + key + "' missing or not three number strings";
     return ok;
 }
 
+bool add_flag(std::string_view n, Flags& out, std::string& error) {
+    if (n.empty()) return true;
+    Flag f;
+    if (!flag_from_string(n, f)) {
+        error = "unknown flag '" + std::string(n) + "'";
+        return false;
+    }
+    out.set(f);
+    return true;
+}
+
 bool parse_flags(const std::vector<std::string>& names, Flags& out, std::string& error) {
     out = Flags{};
-    for (const auto& n : names) {
-        if (n.empty()) continue;
-        Flag f;
-        if (!flag_from_string(n, f)) {
-            error = "unknown flag '" + n + "'";
-            return false;
-        }
-        out.set(f);
+    for (const auto& n : names)
+        if (!add_flag(n, out, error)) return false;
+    return true;
+}
+
+template <class R>
+bool record_from(const R& o, DatasetRecord& out, std::string& error, bool want_enclosure) {
+    if (!o.is_object()) return error = "not a JSON object", false;
+    out = DatasetRecord{};
+    std::uint64_t schema = 0;
+    if (!json_uint(o, "schema", schema, error)) return false;
+    if (schema != static_cast<std::uint64_t>(dataset_schema_version))
+        return error = "unsupported schema version " + std::to_string(schema), false;
+    if (!json_uint(o, "index", out.key.index, error) || !json_uint(o, "family_index", out.key.family_index, error))
+        return false;
+    const R fam = o.find("family");
+    if (!fam || !fam.is_string() || !parse_family(fam.text(), out.key.family))
+        return error = "field 'family' missing or unknown", false;
+    if (!json_vec(o, "s", out.query.s, error) || !json_vec(o, "l", out.query.l, error)) return false;
+    if (o.find("center") || o.find("radius")) {
+        if (!json_vec(o, "center", out.query.center, error)) return false;
+        if (!json_double(o.find("radius"), out.query.radius)) return error = "field 'radius' missing or bad", false;
     }
+    const R st = o.find("status");
+    if (!st || !st.is_string()) return error = "field 'status' missing", false;
+    if (st.text() == "error") {
+        out.error = true;
+        if (const R m = o.find("message"); m && m.is_string()) out.message = std::string(m.text());
+        return true;
+    }
+    if (!status_from_string(st.text(), out.classification.status))
+        return error = "unknown status '" + std::string(st.text()) + "'", false;
+    const R fl = o.find("flags");
+    if (!fl || !fl.is_array()) return error = "field 'flags' missing", false;
+    for (std::size_t i = 0; i < fl.size(); ++i)
+        if (!fl.item(i).is_string()) return error = "field 'flags' holds a non-string", false;
+    out.classification.flags = Flags{};
+    for (std::size_t i = 0; i < fl.size(); ++i)
+        if (!add_flag(fl.item(i).text(), out.classification.flags, error)) return false;
+    if (out.classification.status != Status::reflects) return true;
+    if (!json_vec(o, "n", out.n, error)) return false;
+    if (const R enc = o.find("enclosure")) {
+        bool ok = enc.is_array() && enc.size() == 3;
+        for (std::size_t i = 0; ok && i < 3; ++i) {
+            const R p = enc.item(i);
+            ok = p.is_array() && p.size() == 2 && p.item(0).is_string() && p.item(1).is_string();
+            if (ok && want_enclosure)
+                out.enclosure[i] = Enclosure{std::string(p.item(0).text()), std::string(p.item(1).text())};
+        }
+        if (!ok) return error = "field 'enclosure' malformed", false;
+        out.has_enclosure = true;
+    }
+    if (const R ex = o.find("exact")) out.exact = ex.kind() == JsonValue::Kind::boolean && ex.boolean();
     return true;
 }
 
@@ -189,55 +267,14 @@ void append_error_record_csv(std::string& out, const RecordKey& key, const Doubl
     out.push_back('\n');
 }
 
-bool parse_record_jsonl(std::string_view line, DatasetRecord& out, std::string& error) {
+bool parse_record_jsonl(std::string_view line, DatasetRecord& out, std::string& error, bool want_enclosure) {
+    // The view form first (no allocation: the hot path of verify); a text it
+    // declines (escapes, malformed) is read by parse_json, which names the reason.
+    thread_local JsonFlat flat;
+    if (flat.parse(line)) return record_from(flat.root(), out, error, want_enclosure);
     JsonValue o;
     if (!parse_json(line, o, error)) return false;
-    if (!o.is_object()) return error = "not a JSON object", false;
-    out = DatasetRecord{};
-    std::uint64_t schema = 0;
-    if (!json_uint(o, "schema", schema, error)) return false;
-    if (schema != static_cast<std::uint64_t>(dataset_schema_version))
-        return error = "unsupported schema version " + std::to_string(schema), false;
-    if (!json_uint(o, "index", out.key.index, error) || !json_uint(o, "family_index", out.key.family_index, error))
-        return false;
-    const JsonValue* fam = o.find("family");
-    if (!fam || !fam->is_string() || !parse_family(fam->text, out.key.family))
-        return error = "field 'family' missing or unknown", false;
-    if (!json_vec(o, "s", out.query.s, error) || !json_vec(o, "l", out.query.l, error)) return false;
-    if (o.find("center") || o.find("radius")) {
-        if (!json_vec(o, "center", out.query.center, error)) return false;
-        if (!json_double(o.find("radius"), out.query.radius)) return error = "field 'radius' missing or bad", false;
-    }
-    const JsonValue* st = o.find("status");
-    if (!st || !st->is_string()) return error = "field 'status' missing", false;
-    if (st->text == "error") {
-        out.error = true;
-        if (const JsonValue* m = o.find("message"); m && m->is_string()) out.message = m->text;
-        return true;
-    }
-    if (!status_from_string(st->text, out.classification.status)) return error = "unknown status '" + st->text + "'", false;
-    const JsonValue* fl = o.find("flags");
-    if (!fl || !fl->is_array()) return error = "field 'flags' missing", false;
-    std::vector<std::string> names;
-    for (const auto& item : fl->items) {
-        if (!item.is_string()) return error = "field 'flags' holds a non-string", false;
-        names.push_back(item.text);
-    }
-    if (!parse_flags(names, out.classification.flags, error)) return false;
-    if (out.classification.status != Status::reflects) return true;
-    if (!json_vec(o, "n", out.n, error)) return false;
-    if (const JsonValue* enc = o.find("enclosure")) {
-        bool ok = enc->is_array() && enc->items.size() == 3;
-        for (std::size_t i = 0; ok && i < 3; ++i) {
-            const JsonValue& p = enc->items[i];
-            ok = p.is_array() && p.items.size() == 2 && p.items[0].is_string() && p.items[1].is_string();
-            if (ok) out.enclosure[i] = Enclosure{p.items[0].text, p.items[1].text};
-        }
-        if (!ok) return error = "field 'enclosure' malformed", false;
-        out.has_enclosure = true;
-    }
-    if (const JsonValue* ex = o.find("exact")) out.exact = ex->kind == JsonValue::Kind::boolean && ex->boolean;
-    return true;
+    return record_from(DomRef{&o}, out, error, want_enclosure);
 }
 
 bool CsvRecordParser::header(std::string_view line, std::string& error) {

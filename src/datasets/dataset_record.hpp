@@ -72,7 +72,11 @@ void append_record_csv(std::string& out, const RecordKey& key, const DoubleQuery
 void append_error_record_csv(std::string& out, const RecordKey& key, const DoubleQuery& q, std::string_view message);
 
 /// Parses one JSONL dataset record; returns false with the reason in `error`.
-bool parse_record_jsonl(std::string_view line, DatasetRecord& out, std::string& error);
+/// With `want_enclosure` false the enclosure is checked but not kept
+/// (has_enclosure is still set): verify needs no enclosure texts.
+/// Allocation-free in steady state for a record without escapes (when the
+/// enclosure is not kept).
+bool parse_record_jsonl(std::string_view line, DatasetRecord& out, std::string& error, bool want_enclosure = true);
 
 /// Reads CSV dataset rows once the header has been seen.
 class CsvRecordParser {

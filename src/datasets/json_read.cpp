@@ -2,6 +2,11 @@
 // Handles: all escapes including surrogate pairs (a lone surrogate is an
 // error), numbers validated against the grammar and kept as text, depth
 // limit, trailing content after the value (error).
+// FlatParser (JsonFlat) follows Parser step for step (the same white space,
+// literals, number grammar, member and element loops, depth count) but
+// stores views instead of copies; where Parser would unescape (a backslash)
+// or fail, it gives up, so every text it accepts Parser accepts with the
+// same tree.
 #include "datasets/json_read.hpp"
 
 #include <cctype>
@@ -222,6 +227,163 @@ private:
 bool parse_json(std::string_view text, JsonValue& out, std::string& error) {
     out = JsonValue{};
     return Parser(text).document(out, error);
+}
+
+class FlatParser {
+public:
+    FlatParser(std::string_view t, std::vector<JsonFlat::Node>& nodes, std::size_t& used)
+        : t_(t), nodes_(nodes), used_(used) {}
+
+    bool document() {
+        used_ = 0;
+        skip();
+        if (!value(alloc(), 0)) return false;
+        skip();
+        return pos_ == t_.size();
+    }
+
+private:
+    std::string_view t_;
+    std::size_t pos_ = 0;
+    std::vector<JsonFlat::Node>& nodes_;
+    std::size_t& used_;
+
+    std::uint32_t alloc() {
+        if (used_ == nodes_.size()) nodes_.resize(nodes_.empty() ? 64 : 2 * nodes_.size());
+        nodes_[used_] = JsonFlat::Node{};
+        return static_cast<std::uint32_t>(used_++);
+    }
+    void skip() {
+        while (pos_ < t_.size() && (t_[pos_] == ' ' || t_[pos_] == '\t' || t_[pos_] == '\n' || t_[pos_] == '\r')) ++pos_;
+    }
+    bool literal(std::string_view word) {
+        if (t_.substr(pos_, word.size()) != word) return false;
+        pos_ += word.size();
+        return true;
+    }
+    bool value(std::uint32_t v, int depth) {
+        if (depth > json_max_depth || pos_ >= t_.size()) return false;
+        const char c = t_[pos_];
+        if (c == '{') return object(v, depth);
+        if (c == '[') return array(v, depth);
+        if (c == '"') {
+            nodes_[v].kind = JsonValue::Kind::string;
+            std::string_view s;
+            if (!string(s)) return false;
+            nodes_[v].text = s;
+            return true;
+        }
+        if (c == 't') return nodes_[v].kind = JsonValue::Kind::boolean, nodes_[v].boolean = true, literal("true");
+        if (c == 'f') return nodes_[v].kind = JsonValue::Kind::boolean, literal("false");
+        if (c == 'n') return literal("null");
+        return number(v);
+    }
+    bool object(std::uint32_t v, int depth) {
+        nodes_[v].kind = JsonValue::Kind::object;
+        ++pos_;
+        skip();
+        if (pos_ < t_.size() && t_[pos_] == '}') return ++pos_, true;
+        std::uint32_t last = 0;
+        for (;;) {
+            skip();
+            if (pos_ >= t_.size() || t_[pos_] != '"') return false;
+            std::string_view key;
+            if (!string(key)) return false;
+            skip();
+            if (pos_ >= t_.size() || t_[pos_] != ':') return false;
+            ++pos_;
+            skip();
+            const std::uint32_t m = alloc();
+            nodes_[m].key = key;
+            link(v, last, m);
+            if (!value(m, depth + 1)) return false;
+            skip();
+            if (pos_ < t_.size() && t_[pos_] == ',') {
+                ++pos_;
+                continue;
+            }
+            if (pos_ < t_.size() && t_[pos_] == '}') return ++pos_, true;
+            return false;
+        }
+    }
+    bool array(std::uint32_t v, int depth) {
+        nodes_[v].kind = JsonValue::Kind::array;
+        ++pos_;
+        skip();
+        if (pos_ < t_.size() && t_[pos_] == ']') return ++pos_, true;
+        std::uint32_t last = 0;
+        for (;;) {
+            skip();
+            const std::uint32_t m = alloc();
+            link(v, last, m);
+            if (!value(m, depth + 1)) return false;
+            skip();
+            if (pos_ < t_.size() && t_[pos_] == ',') {
+                ++pos_;
+                continue;
+            }
+            if (pos_ < t_.size() && t_[pos_] == ']') return ++pos_, true;
+            return false;
+        }
+    }
+    void link(std::uint32_t parent, std::uint32_t& last, std::uint32_t child) {
+        if (last == 0) nodes_[parent].first = child;
+        else nodes_[last].next = child;
+        last = child;
+        ++nodes_[parent].count;
+    }
+    // A string without escapes or control characters (else: give up).
+    bool string(std::string_view& out) {
+        const std::size_t start = ++pos_;
+        while (pos_ < t_.size()) {
+            const unsigned char c = static_cast<unsigned char>(t_[pos_]);
+            if (c == '"') {
+                out = t_.substr(start, pos_ - start);
+                ++pos_;
+                return true;
+            }
+            if (c < 0x20 || c == '\\') return false;
+            ++pos_;
+        }
+        return false;
+    }
+    bool digits() {
+        const std::size_t start = pos_;
+        while (pos_ < t_.size() && t_[pos_] >= '0' && t_[pos_] <= '9') ++pos_;
+        return pos_ > start;
+    }
+    bool number(std::uint32_t v) {
+        const std::size_t start = pos_;
+        if (pos_ < t_.size() && t_[pos_] == '-') ++pos_;
+        if (pos_ < t_.size() && t_[pos_] == '0') ++pos_;
+        else if (!digits()) return false;
+        if (pos_ < t_.size() && t_[pos_] == '.') {
+            ++pos_;
+            if (!digits()) return false;
+        }
+        if (pos_ < t_.size() && (t_[pos_] == 'e' || t_[pos_] == 'E')) {
+            ++pos_;
+            if (pos_ < t_.size() && (t_[pos_] == '+' || t_[pos_] == '-')) ++pos_;
+            if (!digits()) return false;
+        }
+        nodes_[v].kind = JsonValue::Kind::number;
+        nodes_[v].text = t_.substr(start, pos_ - start);
+        return true;
+    }
+};
+
+bool JsonFlat::parse(std::string_view text) { return FlatParser(text, nodes_, used_).document(); }
+
+JsonFlat::Ref JsonFlat::Ref::item(std::size_t k) const noexcept {
+    std::uint32_t c = node().first;
+    while (k-- > 0) c = d_->nodes_[c].next;
+    return Ref(d_, c);
+}
+
+JsonFlat::Ref JsonFlat::Ref::find(std::string_view key) const noexcept {
+    for (std::uint32_t c = node().first; c != 0; c = d_->nodes_[c].next)
+        if (d_->nodes_[c].key == key) return Ref(d_, c);
+    return Ref();
 }
 
 }  // namespace alhazen::datasets

@@ -195,3 +195,89 @@ BOOST_AUTO_TEST_CASE(json_reader) {
     BOOST_TEST(!parse_json(deep, v, err));
     BOOST_TEST(err.find("deep") != std::string::npos);
 }
+
+namespace {
+
+// The trees of parse_json and JsonFlat are the same (kind, boolean, text, keys, children).
+bool same_tree(const JsonValue& d, JsonFlat::Ref f, std::string& where) {
+    if (d.kind != f.kind() || d.boolean != f.boolean()) return where += ": kind", false;
+    if ((d.kind == JsonValue::Kind::string || d.kind == JsonValue::Kind::number) && d.text != f.text())
+        return where += ": text", false;
+    if (d.kind == JsonValue::Kind::array) {
+        if (d.items.size() != f.size()) return where += ": size", false;
+        for (std::size_t i = 0; i < d.items.size(); ++i)
+            if (!same_tree(d.items[i], f.item(i), where += "[" + std::to_string(i) + "]")) return false;
+    }
+    if (d.kind == JsonValue::Kind::object) {
+        if (d.members.size() != f.size()) return where += ": size", false;
+        for (std::size_t i = 0; i < d.members.size(); ++i) {
+            JsonFlat::Ref m = f.find(d.members[i].first);
+            // find gives the first member of that name, as JsonValue::find does.
+            if (!m || !same_tree(*d.find(d.members[i].first), m, where += "." + d.members[i].first)) return false;
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(flat_reader_accepts_only_what_parse_json_accepts_with_the_same_tree) {
+    // Real records of every status and a few hand-made texts, then every one-character
+    // deletion and replacement of them: whenever the flat reader accepts, parse_json accepts
+    // the same text and builds the same tree; texts without escapes that parse_json accepts,
+    // the flat reader accepts too (it declines only escapes).
+    std::mt19937_64 rng(alhazen_test::test_seed("flat_reader", 4));
+    std::vector<std::string> texts = {R"( {"a":[1,-2.5e+3,"x"],"b":{"c":true,"d":null},"e":false,"a":0} )", "[]", "{}",
+                                      "0", "-0.5E-7", R"("s")", R"([[[]],{"":""}])", R"({"k":"a\"b"})"};
+    for (int i = 0; i < 12; ++i) {
+        Result r = sample_result(rng, static_cast<Status>(i % 3));
+        std::string line;
+        append_record_jsonl_fast(line, RecordKey{static_cast<std::uint64_t>(i), Family::pole, 3},
+                                 sample_query(rng, i % 2 == 0), r);
+        line.pop_back();
+        texts.push_back(line);
+    }
+    const std::string alphabet = "{}[]\",:\\ -+.eE01truefalsn\t\x01";
+    JsonFlat flat;
+    JsonValue dom;
+    std::string err;
+    long flat_accepted = 0, checked = 0;
+    auto check = [&](const std::string& t) {
+        ++checked;
+        const bool f = flat.parse(t);
+        const bool d = parse_json(t, dom, err);
+        if (f) {
+            ++flat_accepted;
+            BOOST_TEST_REQUIRE(d, "flat accepted what parse_json rejects: " << t);
+            std::string where = "root";
+            BOOST_TEST_REQUIRE(same_tree(dom, flat.root(), where), where << " differs in " << t);
+        } else if (d) {
+            BOOST_TEST_REQUIRE(t.find('\\') != std::string::npos, "flat declined a text without escapes: " << t);
+        }
+    };
+    for (const std::string& t : texts) {
+        check(t);
+        for (std::size_t p = 0; p < t.size(); p += (t.size() > 200 ? 7 : 1)) {
+            check(t.substr(0, p) + t.substr(p + 1));
+            std::string u = t;
+            u[p] = alphabet[rng() % alphabet.size()];
+            check(u);
+        }
+    }
+    BOOST_TEST_MESSAGE(checked << " texts, " << flat_accepted << " accepted by the flat reader");
+    BOOST_TEST(flat_accepted > checked / 20);
+    std::string deep(200, '[');
+    BOOST_TEST(!flat.parse(deep + std::string(200, ']')));
+    // A record is read the same with and without its enclosure kept (only the texts differ).
+    Result r = sample_result(rng, Status::reflects);
+    std::string line;
+    append_record_jsonl_fast(line, RecordKey{9, Family::pole, 9}, sample_query(rng, false), r);
+    DatasetRecord with, without;
+    BOOST_TEST_REQUIRE(parse_record_jsonl(line, with, err, true), err);
+    BOOST_TEST_REQUIRE(parse_record_jsonl(line, without, err, false), err);
+    BOOST_TEST(with.has_enclosure);
+    BOOST_TEST(without.has_enclosure);
+    BOOST_TEST(with.enclosure[0].lo == r.enclosure[0].lo);
+    BOOST_TEST(without.enclosure[0].lo.text().empty());
+    for (int k = 0; k < 3; ++k) BOOST_TEST(same_bits(with.n[k], without.n[k]));
+}

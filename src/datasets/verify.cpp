@@ -173,7 +173,7 @@ FamilyReport& Verifier::family(Family f) {
     return fams_.back();
 }
 
-void Verifier::add(const DatasetRecord& rec, const std::string& record_json, const Answer& a) {
+void Verifier::add(const DatasetRecord& rec, std::string_view record_json, const Answer& a) {
     FamilyReport& fr = family(rec.key.family);
     ++fr.records;
     const Status cert = rec.classification.status;
@@ -183,8 +183,13 @@ void Verifier::add(const DatasetRecord& rec, const std::string& record_json, con
         w.ulps = u;
         w.norm_ulps = nu;
         w.error = err;
-        w.record = record_json;
-        w.answer = a.kind == Answer::Kind::missing ? std::string("(none)") : truncated(a.text);
+        w.record = std::string(record_json);
+        // A built-in's answer carries no text (formatting it for every record would cost more
+        // than checking it): the text is made here, for the kept cases only.
+        const bool said = a.kind != Answer::Kind::missing && a.kind != Answer::Kind::unparsable;
+        w.answer = a.kind == Answer::Kind::missing ? std::string("(none)")
+                 : a.text.empty() && said           ? answer_text(a.kind, a.n)
+                                                    : truncated(a.text);
         w.answer_json = answer_json(a);
         w.certified_status = to_string(cert);
         w.answer_status = to_string(a.kind);
@@ -211,7 +216,9 @@ void Verifier::add(const DatasetRecord& rec, const std::string& record_json, con
     if (u > opt_.max_ulps) ++fr.over_ulps;
     if (nu > opt_.max_norm_ulps) ++fr.over_norm_ulps;
     if (err > opt_.max_error) ++fr.over_error;
-    if (u > 0 || nu > 0) keep_worst(fr.worst, make_case(u, nu, err), opt_.worst);
+    // keep_worst would drop a case not above the last kept one: not made at all then.
+    if ((u > 0 || nu > 0) && opt_.worst > 0 && (fr.worst.size() < opt_.worst || u > fr.worst.back().ulps))
+        keep_worst(fr.worst, make_case(u, nu, err), opt_.worst);
 }
 
 void Verifier::set_match(const MatchStats& m) {

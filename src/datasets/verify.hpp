@@ -38,6 +38,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/number_text.hpp"
@@ -50,7 +51,7 @@ struct Answer {
     enum class Kind : std::uint8_t { reflects, shadowed, invalid, none, missing, unparsable };
     Kind kind = Kind::missing;
     std::array<double, 3> n{};
-    std::string text;         ///< the answer as given (for the report)
+    std::string text;         ///< the answer as given (for the report); empty for a built-in's
     std::uint64_t line = 0;   ///< its line number in the results stream (0: not from a stream)
     bool has_seq = false;     ///< a JSONL "line" field (alhazen solve's) was given:
     std::uint64_t seq = 0;    ///< its value
@@ -134,7 +135,8 @@ public:
 
     /// Adds one record with the implementation's answer; `record_json` is
     /// the record as a JSON object (DatasetReader::record_json) for the report.
-    void add(const DatasetRecord& rec, const std::string& record_json, const Answer& answer);
+    /// An answer whose text is empty (a built-in's) gets answer_text() in the report.
+    void add(const DatasetRecord& rec, std::string_view record_json, const Answer& answer);
     /// Counts a dataset record that holds no certified answer ("status":"error").
     void add_dataset_error() noexcept { ++dataset_errors_; }
     /// Sets how the answer lines matched the records (answers from a stream).

@@ -9,6 +9,8 @@
 // thread count.  Degenerate cases: no records gives no answers; a record
 // whose implementation throws gets an "unparsable" answer naming the reason
 // ("implementation failed: memory exhausted", ...), the others are unaffected.
+// Answers carry no text (the Verifier makes it for the cases it keeps): a
+// shortest-decimal text per record cost more than the fast path itself.
 #include "alhazen/alhazen.hpp"
 #include "core/parallel.hpp"
 #include "datasets/verify_io.hpp"
@@ -24,7 +26,6 @@ Answer from_status(Status s, const std::array<double, 3>& n) {
            : s == Status::shadowed ? Answer::Kind::shadowed
                                    : Answer::Kind::invalid;
     a.n = n;
-    a.text = answer_text(a.kind, n);
     return a;
 }
 
@@ -48,7 +49,6 @@ Answer answer_of(Builtin impl, const DoubleQuery& q) {
             Answer a;
             a.kind = sr.found ? Answer::Kind::reflects : Answer::Kind::none;
             a.n = sr.n;
-            a.text = answer_text(a.kind, sr.n);
             return a;
         }
     }
@@ -57,18 +57,22 @@ Answer answer_of(Builtin impl, const DoubleQuery& q) {
 
 }  // namespace
 
+Answer builtin_answer(Builtin impl, const DoubleQuery& q) {
+    try {
+        return answer_of(impl, q);
+    } catch (...) {
+        Answer a;
+        a.kind = Answer::Kind::unparsable;
+        a.text = "implementation failed: " + parallel::failure_reason();
+        return a;
+    }
+}
+
 void builtin_answers(Builtin impl, const std::vector<DatasetRecord>& records, std::vector<Answer>& answers,
                      unsigned threads) {
     answers.assign(records.size(), Answer{});
     parallel::parallel_for(records.size(), parallel::resolve_threads(threads, records.size()),
-                           [&](std::size_t i, unsigned) {
-                               try {
-                                   answers[i] = answer_of(impl, records[i].query);
-                               } catch (...) {
-                                   answers[i].kind = Answer::Kind::unparsable;
-                                   answers[i].text = "implementation failed: " + parallel::failure_reason();
-                               }
-                           });
+                           [&](std::size_t i, unsigned) { answers[i] = builtin_answer(impl, records[i].query); });
 }
 
 }  // namespace alhazen::datasets

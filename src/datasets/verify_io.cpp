@@ -139,18 +139,27 @@ LineReader::Fill istream_fill(std::istream& in) {
 }
 
 bool DatasetReader::next(DatasetRecord& rec, std::string& line, bool& ok, std::string& error) {
+    std::uint64_t line_no = 0;
+    if (!next_line(line, line_no, ok, error)) return false;
+    if (ok) ok = parse(line, line_no, rec, error);
+    return true;
+}
+
+bool DatasetReader::next_line(std::string& line, std::uint64_t& line_no, bool& ok, std::string& error) {
+    ok = true;
     for (;;) {
         LineReader::Status s = lines_.next(line);
         if (s == LineReader::Status::end) return false;
-        const std::string where = "dataset line " + std::to_string(lines_.line_number() + (s == LineReader::Status::error));
+        line_no = lines_.line_number() + (s == LineReader::Status::error);
         if (s == LineReader::Status::error) {
             ok = false;
-            error = where + ": read error";
+            error = "dataset line " + std::to_string(line_no) + ": read error";
             return true;
         }
         if (s == LineReader::Status::too_long) {
             ok = false;
-            error = where + ": longer than the line limit of " + std::to_string(line_limit) + " bytes (not a dataset record)";
+            error = "dataset line " + std::to_string(line_no) + ": longer than the line limit of " +
+                    std::to_string(line_limit) + " bytes (not a dataset record)";
             return true;
         }
         strip(line);
@@ -161,18 +170,23 @@ bool DatasetReader::next(DatasetRecord& rec, std::string& line, bool& ok, std::s
                 csv_ = true;
                 formats::split_csv_line(line, header_);
                 if (!csv_parser_.header(line, error)) {
-                    error = where + ": " + error;
+                    error = "dataset line " + std::to_string(line_no) + ": " + error;
                     ok = false;
                     return true;
                 }
                 continue;
             }
         }
-        std::string why;
-        ok = csv_ ? csv_parser_.parse(line, rec, why) : parse_record_jsonl(line, rec, why);
-        if (!ok) error = where + ": " + why;
         return true;
     }
+}
+
+bool DatasetReader::parse(const std::string& line, std::uint64_t line_no, DatasetRecord& rec, std::string& error,
+                          bool want_enclosure) const {
+    std::string why;
+    const bool ok = csv_ ? csv_parser_.parse(line, rec, why) : parse_record_jsonl(line, rec, why, want_enclosure);
+    if (!ok) error = "dataset line " + std::to_string(line_no) + ": " + why;
+    return ok;
 }
 
 std::string DatasetReader::record_json(const std::string& line) const {

@@ -91,6 +91,16 @@ public:
     /// that is not a record (or longer than line_limit, or a read error)
     /// sets `error` (naming the line) and returns true with `ok` false.
     bool next(DatasetRecord& rec, std::string& line, bool& ok, std::string& error);
+    /// next() in two steps, so that the parsing can run on other threads:
+    /// next_line reads the next record line (blank lines and the CSV
+    /// header skipped, trailing blanks stripped) and its line number, with
+    /// next()'s return value, `ok` and `error`; parse (const, callable
+    /// concurrently) reads a line next_line gave, `error` naming the line.
+    bool next_line(std::string& line, std::uint64_t& line_no, bool& ok, std::string& error);
+    bool parse(const std::string& line, std::uint64_t line_no, DatasetRecord& rec, std::string& error,
+               bool want_enclosure = true) const;
+    /// True when the dataset is CSV (known after the first record line).
+    bool csv() const noexcept { return csv_; }
     std::uint64_t line_number() const noexcept { return lines_.line_number(); }
     /// Returns the record `line` (as returned by next()) as a JSON object:
     /// the line itself for JSONL, {"column":"cell",...} (non-empty cells)
@@ -170,6 +180,10 @@ enum class Builtin { fast, seed, exact, certified };
 
 /// Parses "fast", "seed", "exact", "certified".
 bool parse_builtin(const std::string& name, Builtin& out);
+
+/// Returns the built-in implementation's answer for `q` (no text; an
+/// exception gives an "unparsable" answer naming the reason).
+Answer builtin_answer(Builtin impl, const DoubleQuery& q);
 
 /// Fills answers[i] with the built-in implementation's answer for records[i],
 /// on `threads` threads (0 = all cores).

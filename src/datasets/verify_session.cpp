@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/parallel.hpp"
 #include "datasets/manifest.hpp"
 #include "formats/json_writer.hpp"
 
@@ -72,42 +73,63 @@ SessionEnd open_answers(const VerifySession& s, AnswerSource& a) {
     return SessionEnd{};
 }
 
-// Pass 2: the dataset in batches of 4096 records, each record with its answer.
+// Pass 2: the dataset in batches of batch_lines record lines.  The calling
+// thread reads a batch's lines; the pool parses them and runs a built-in
+// implementation (each worker writes only its own slots); then the calling
+// thread takes the records in dataset order: the first bad line ends the
+// run, a results stream is matched, and every record goes into the Verifier.
+// So the report does not depend on the thread count, and memory is bounded
+// by one batch (lines are at most line_limit bytes).
+constexpr std::size_t batch_lines = 4096;
+
 SessionEnd verify_records(const VerifySession& s, AnswerSource& a, Verifier& verifier,
                           const std::function<bool()>& stopped) {
     std::ifstream df;
     std::istream* ds = open_dataset(s.dataset, df);
     if (!ds) return input_error("cannot open dataset '" + s.dataset + "'");
     DatasetReader reader(*ds);
-    std::vector<DatasetRecord> batch;
-    std::vector<std::string> lines;
-    std::vector<Answer> answers;
+    std::vector<std::string> lines(batch_lines), errors(batch_lines);
+    std::vector<std::uint64_t> line_no(batch_lines);
+    std::vector<DatasetRecord> recs(batch_lines);
+    std::vector<Answer> answers(batch_lines);
+    std::vector<unsigned char> parsed(batch_lines);
+    const bool builtin = !a.answers_in;
+    const unsigned threads = parallel::resolve_threads(s.threads, batch_lines);
     std::uint64_t dataset_records = 0;
     bool more = true;
     while (more) {
-        batch.clear();
-        lines.clear();
-        answers.clear();
-        DatasetRecord rec;
-        std::string line, err;
-        bool ok = true;
-        while (batch.size() < 4096 && (more = reader.next(rec, line, ok, err))) {
-            if (!ok) return input_error(err);
-            ++dataset_records;
+        std::size_t n = 0;
+        bool line_ok = true;
+        std::string line_error;
+        while (n < batch_lines && (more = reader.next_line(lines[n], line_no[n], line_ok, line_error))) {
+            if (!line_ok) break;
             if (stopped()) return SessionEnd{SessionEnd::Kind::interrupted, "", 0};
+            ++n;
+        }
+        parallel::parallel_for(n, parallel::resolve_threads(threads, n), [&](std::size_t k, unsigned) {
+            parsed[k] = reader.parse(lines[k], line_no[k], recs[k], errors[k], false);
+            if (builtin && parsed[k] && !recs[k].error) answers[k] = builtin_answer(s.builtin, recs[k].query);
+        });
+        for (std::size_t k = 0; k < n; ++k) {
+            if (!parsed[k]) return input_error(errors[k]);
+            ++dataset_records;
+            const DatasetRecord& rec = recs[k];
             if (rec.error) {
                 verifier.add_dataset_error();
                 if (a.answers_in) a.answers_in->skip_record(rec.key.index);
                 continue;
             }
-            if (a.answers_in) answers.push_back(a.answers_in->answer_for(rec.key.index));
-            if (a.answers_in && !a.answers_in->dataset_order_error().empty())
-                return input_error("dataset '" + s.dataset + "': " + a.answers_in->dataset_order_error());
-            batch.push_back(rec);
-            lines.push_back(reader.record_json(line));
+            if (a.answers_in) {
+                answers[k] = a.answers_in->answer_for(rec.key.index);
+                if (!a.answers_in->dataset_order_error().empty())
+                    return input_error("dataset '" + s.dataset + "': " + a.answers_in->dataset_order_error());
+            }
+            if (reader.csv())
+                verifier.add(rec, reader.record_json(lines[k]), answers[k]);
+            else
+                verifier.add(rec, lines[k], answers[k]);
         }
-        if (!a.answers_in) builtin_answers(s.builtin, batch, answers, s.threads);
-        for (std::size_t i = 0; i < batch.size(); ++i) verifier.add(batch[i], lines[i], answers[i]);
+        if (!line_ok) return input_error(line_error);
     }
     if (dataset_records == 0) return input_error("dataset '" + s.dataset + "' has no records");
     return SessionEnd{};

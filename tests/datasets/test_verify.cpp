@@ -686,3 +686,46 @@ BOOST_AUTO_TEST_CASE(check_manifest_rejects_what_it_cannot_check) {
     BOOST_TEST(has(r.out, "checksum  manifest"));
     BOOST_TEST(has(r.out, "MISMATCH"));
 }
+
+BOOST_AUTO_TEST_CASE(reports_identical_for_any_thread_count) {
+    // More records than one batch (4096 lines), every family, and implementations whose answers
+    // differ from the dataset (seed: misclassified records and ulp errors, so the kept worst
+    // cases and misclassified cases are exercised; fast; a results file answered by fast): the
+    // text and JSON reports are byte for byte the same on 1, 2 and 8 threads.
+    alhazen_test::TempDir d("verify_threads");
+    BOOST_TEST_REQUIRE(!d.path.empty());
+    const std::string data = d.file("all.jsonl");
+    BOOST_TEST_REQUIRE(shell(cli() + " generate --count 170 --seed 21 --no-progress --output " + data + sink()) == 0);
+    const std::string csv = d.file("all.csv");
+    BOOST_TEST_REQUIRE(shell(cli() + " generate --count 170 --seed 21 --format csv --no-progress --output " + csv + sink()) == 0);
+    std::size_t lines = 0;
+    for (char c : slurp(data)) lines += c == '\n';
+    BOOST_TEST_REQUIRE(lines > 4096u);
+    struct Case {
+        std::vector<std::string> args;
+    };
+    std::vector<Case> cases = {{{data, "--implementation", "seed"}}, {{data, "--implementation", "fast"}},
+                               {{csv, "--implementation", "seed", "--worst", "3"}}};
+    for (const Case& c : cases) {
+        std::string first_text, first_json;
+        for (const char* t : {"1", "2", "8"}) {
+            std::vector<std::string> args = {"verify"};
+            args.insert(args.end(), c.args.begin(), c.args.end());
+            for (const std::string& extra : {std::string("--threads"), std::string(t), std::string("--report-json"),
+                                             d.file(std::string("r") + t + ".json")})
+                args.push_back(extra);
+            alhazen_test::ProcessResult r = run_cli(args);
+            BOOST_TEST((r.code == 0 || r.code == 1), r.err);
+            BOOST_TEST(has(r.out, "result: "), r.out);
+            const std::string json = slurp(d.file(std::string("r") + t + ".json"));
+            if (first_text.empty()) {
+                first_text = r.out;
+                first_json = json;
+                BOOST_TEST(!json.empty());
+                continue;
+            }
+            BOOST_TEST((r.out == first_text), c.args[2] << " " << c.args[0] << ": text report differs at --threads " << t);
+            BOOST_TEST((json == first_json), c.args[2] << " " << c.args[0] << ": JSON report differs at --threads " << t);
+        }
+    }
+}

@@ -10,6 +10,7 @@
 #include "datasets/json_read.hpp"
 
 #include <cctype>
+#include <cstring>
 
 namespace alhazen::datasets {
 
@@ -332,9 +333,20 @@ private:
         last = child;
         ++nodes_[parent].count;
     }
-    // A string without escapes or control characters (else: give up).
+    // A string without escapes or control characters (else: give up).  Eight
+    // bytes at a time while none of them is '"', '\\' or below 0x20 (the
+    // has-zero-byte test (v - 0x01..) & ~v & 0x80.. and its has-less-than-0x20
+    // form; exact as an "any byte" test), then byte by byte.
     bool string(std::string_view& out) {
         const std::size_t start = ++pos_;
+        constexpr std::uint64_t ones = 0x0101010101010101ULL, highs = 0x8080808080808080ULL;
+        while (t_.size() - pos_ >= 8) {
+            std::uint64_t x;
+            std::memcpy(&x, t_.data() + pos_, 8);
+            const std::uint64_t q = x ^ (0x22 * ones), b = x ^ (0x5c * ones);
+            if ((((q - ones) & ~q) | ((b - ones) & ~b) | ((x - 0x20 * ones) & ~x)) & highs) break;
+            pos_ += 8;
+        }
         while (pos_ < t_.size()) {
             const unsigned char c = static_cast<unsigned char>(t_[pos_]);
             if (c == '"') {
@@ -381,8 +393,10 @@ JsonFlat::Ref JsonFlat::Ref::item(std::size_t k) const noexcept {
 }
 
 JsonFlat::Ref JsonFlat::Ref::find(std::string_view key) const noexcept {
-    for (std::uint32_t c = node().first; c != 0; c = d_->nodes_[c].next)
-        if (d_->nodes_[c].key == key) return Ref(d_, c);
+    for (std::uint32_t c = node().first; c != 0; c = d_->nodes_[c].next) {
+        const std::string_view k = d_->nodes_[c].key;
+        if (k.size() == key.size() && (k.empty() || k[0] == key[0]) && k == key) return Ref(d_, c);
+    }
     return Ref();
 }
 

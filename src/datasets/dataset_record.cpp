@@ -9,6 +9,7 @@
 
 #include <cctype>
 
+#include "core/number_text.hpp"
 #include "datasets/json_read.hpp"
 #include "formats/record_reader.hpp"
 #include "formats/json_writer.hpp"
@@ -214,6 +215,11 @@ bool parse_double_text(std::string_view text, double& out) {
     std::size_t b = 0;
     while (b < text.size() && std::isspace(static_cast<unsigned char>(text[b]))) ++b;
     std::string_view t = text.substr(b);
+    double fast = 0.0;
+    if (core::read_binary64(t, NumberMode::binary64, fast)) {  // parse_number's own first step, without its result object
+        out = fast == 0.0 && t.front() == '-' ? -0.0 : fast;
+        return true;
+    }
     if (t.find('/') != std::string_view::npos) return false;
     const NumberParse p = parse_number(t, NumberMode::binary64);
     if (!p.ok) return false;

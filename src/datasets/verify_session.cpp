@@ -78,9 +78,37 @@ SessionEnd open_answers(const VerifySession& s, AnswerSource& a) {
 // implementation (each worker writes only its own slots); then the calling
 // thread takes the records in dataset order: the first bad line ends the
 // run, a results stream is matched, and every record goes into the Verifier.
-// So the report does not depend on the thread count, and memory is bounded
-// by one batch (lines are at most line_limit bytes).
+// With more than one thread the next batch is read beside (run_beside) while
+// this one is processed; the reading touches only the other batch's slots
+// and the reader (parse is const, and the CSV header is known once the first
+// batch is read).  So the report does not depend on the thread count, and
+// memory is bounded by two batches (lines are at most line_limit bytes).
 constexpr std::size_t batch_lines = 4096;
+
+struct LineBatch {
+    std::vector<std::string> lines = std::vector<std::string>(batch_lines), errors = std::vector<std::string>(batch_lines);
+    std::vector<std::uint64_t> line_no = std::vector<std::uint64_t>(batch_lines);
+    std::vector<DatasetRecord> recs = std::vector<DatasetRecord>(batch_lines);
+    std::vector<Answer> answers = std::vector<Answer>(batch_lines);
+    std::vector<unsigned char> parsed = std::vector<unsigned char>(batch_lines);
+    std::size_t n = 0;
+    bool more = true, line_ok = true, interrupted = false;
+    std::string line_error;
+
+    void read(DatasetReader& reader, const std::function<bool()>& stopped) {
+        n = 0;
+        more = line_ok = true;
+        interrupted = false;
+        while (n < batch_lines && (more = reader.next_line(lines[n], line_no[n], line_ok, line_error))) {
+            if (!line_ok) break;
+            if (stopped()) {
+                interrupted = true;
+                break;
+            }
+            ++n;
+        }
+    }
+};
 
 SessionEnd verify_records(const VerifySession& s, AnswerSource& a, Verifier& verifier,
                           const std::function<bool()>& stopped) {
@@ -88,48 +116,55 @@ SessionEnd verify_records(const VerifySession& s, AnswerSource& a, Verifier& ver
     std::istream* ds = open_dataset(s.dataset, df);
     if (!ds) return input_error("cannot open dataset '" + s.dataset + "'");
     DatasetReader reader(*ds);
-    std::vector<std::string> lines(batch_lines), errors(batch_lines);
-    std::vector<std::uint64_t> line_no(batch_lines);
-    std::vector<DatasetRecord> recs(batch_lines);
-    std::vector<Answer> answers(batch_lines);
-    std::vector<unsigned char> parsed(batch_lines);
     const bool builtin = !a.answers_in;
     const unsigned threads = parallel::resolve_threads(s.threads, batch_lines);
     std::uint64_t dataset_records = 0;
-    bool more = true;
-    while (more) {
-        std::size_t n = 0;
-        bool line_ok = true;
-        std::string line_error;
-        while (n < batch_lines && (more = reader.next_line(lines[n], line_no[n], line_ok, line_error))) {
-            if (!line_ok) break;
-            if (stopped()) return SessionEnd{SessionEnd::Kind::interrupted, "", 0};
-            ++n;
-        }
-        parallel::parallel_for(n, parallel::resolve_threads(threads, n), [&](std::size_t k, unsigned) {
-            parsed[k] = reader.parse(lines[k], line_no[k], recs[k], errors[k], false);
-            if (builtin && parsed[k] && !recs[k].error) answers[k] = builtin_answer(s.builtin, recs[k].query);
-        });
-        for (std::size_t k = 0; k < n; ++k) {
-            if (!parsed[k]) return input_error(errors[k]);
-            ++dataset_records;
-            const DatasetRecord& rec = recs[k];
-            if (rec.error) {
-                verifier.add_dataset_error();
-                if (a.answers_in) a.answers_in->skip_record(rec.key.index);
-                continue;
+    LineBatch batches[2];
+    int cur = 0;
+    batches[cur].read(reader, stopped);
+    for (;;) {
+        LineBatch& b = batches[cur];
+        if (b.interrupted) return SessionEnd{SessionEnd::Kind::interrupted, "", 0};
+        const bool next = b.more && b.line_ok;
+        SessionEnd end;
+        bool ended = false;
+        auto process = [&] {
+            parallel::parallel_for(b.n, parallel::resolve_threads(threads, b.n), [&](std::size_t k, unsigned) {
+                b.parsed[k] = reader.parse(b.lines[k], b.line_no[k], b.recs[k], b.errors[k], false);
+                if (builtin && b.parsed[k] && !b.recs[k].error) b.answers[k] = builtin_answer(s.builtin, b.recs[k].query);
+            });
+            for (std::size_t k = 0; k < b.n; ++k) {
+                if (!b.parsed[k]) return end = input_error(b.errors[k]), ended = true, void();
+                ++dataset_records;
+                const DatasetRecord& rec = b.recs[k];
+                if (rec.error) {
+                    verifier.add_dataset_error();
+                    if (a.answers_in) a.answers_in->skip_record(rec.key.index);
+                    continue;
+                }
+                if (a.answers_in) {
+                    b.answers[k] = a.answers_in->answer_for(rec.key.index);
+                    if (!a.answers_in->dataset_order_error().empty())
+                        return end = input_error("dataset '" + s.dataset + "': " + a.answers_in->dataset_order_error()),
+                               ended = true, void();
+                }
+                if (reader.csv())
+                    verifier.add(rec, reader.record_json(b.lines[k]), b.answers[k]);
+                else
+                    verifier.add(rec, b.lines[k], b.answers[k]);
             }
-            if (a.answers_in) {
-                answers[k] = a.answers_in->answer_for(rec.key.index);
-                if (!a.answers_in->dataset_order_error().empty())
-                    return input_error("dataset '" + s.dataset + "': " + a.answers_in->dataset_order_error());
-            }
-            if (reader.csv())
-                verifier.add(rec, reader.record_json(lines[k]), answers[k]);
-            else
-                verifier.add(rec, lines[k], answers[k]);
+        };
+        LineBatch& other = batches[1 - cur];
+        if (next && threads > 1)
+            parallel::run_beside([&] { other.read(reader, stopped); }, process);
+        else {
+            process();
+            if (next && !ended) other.read(reader, stopped);
         }
-        if (!line_ok) return input_error(line_error);
+        if (ended) return end;
+        if (!b.line_ok) return input_error(b.line_error);
+        if (!next) break;
+        cur = 1 - cur;
     }
     if (dataset_records == 0) return input_error("dataset '" + s.dataset + "' has no records");
     return SessionEnd{};

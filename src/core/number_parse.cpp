@@ -384,6 +384,58 @@ bool read_exponent_to_end(const char* p, const char* end, char mark, long& e) no
     return true;
 }
 
+// Eight hex digits at p (all of them [0-9a-fA-F]): true and their value
+// in v (the first digit most significant).  SWAR on the 8 bytes x (byte i
+// = p[i]): with every byte < 0x80, adding 0x80 - k to a byte sets its top
+// bit iff the byte is >= k, without carries between bytes; a byte is a
+// digit iff >= '0' and not >= ':', a letter iff (byte | 0x20) >= 'a' and
+// not >= 'g'.  A digit's value is its low nibble; a letter's is its low
+// nibble + 9 (bit 6 is set exactly for letters).  The nibbles are then
+// gathered pairwise into bytes, 16-bit and 32-bit groups, first digit high.
+inline bool hex8(const char* p, std::uint64_t& v) noexcept {
+    std::uint64_t x;
+    std::memcpy(&x, p, 8);
+    constexpr std::uint64_t ones = 0x0101010101010101ULL, high = 0x8080808080808080ULL;
+    if (x & high) return false;
+    const std::uint64_t lower = x | (0x20 * ones);
+    const std::uint64_t digit = (x + (0x80 - '0') * ones) & ~(x + (0x80 - ':') * ones);
+    const std::uint64_t alpha = (lower + (0x80 - 'a') * ones) & ~(lower + (0x80 - 'g') * ones);
+    if (((digit | alpha) & high) != high) return false;
+    std::uint64_t n = (x & (0x0F * ones)) + 9 * ((x >> 6) & ones);
+    n = ((n & 0x000F000F000F000FULL) << 4) | ((n >> 8) & 0x000F000F000F000FULL);
+    n = ((n & 0x000000FF000000FFULL) << 8) | ((n >> 16) & 0x000000FF000000FFULL);
+    v = ((n & 0xFFFFULL) << 16) | ((n >> 32) & 0xFFFFULL);
+    return true;
+}
+
+// The shape "%a" writes, after "0x": one digit, '.', k = 8..15 digits, then
+// 'p' or 'P' and an exponent of at most 7 characters (found from the end).
+// The k digits are read as two overlapping groups of eight (hex8): the
+// first eight, and the last eight, of which the last k - 8 are new.  Then
+// M = lead 16^k + fraction < 16^16 and the value is M 2^(E - 4k), exactly
+// what fast_magnitude<true> computes by digits (the same M, the same
+// decision); false when the text has another shape (the digit loop decides).
+bool hex_a_shape(const char* q, const char* end, std::uint64_t& m, long& e2) noexcept {
+    if (end - q < 12 || q[1] != '.') return false;
+    const unsigned lead = digit_of(q[0]);
+    if (lead > 15) return false;
+    const char* const d0 = q + 2;
+    const char* pp = end - 2;
+    while (pp > d0 && end - pp <= 8 && *pp != 'p' && *pp != 'P') --pp;
+    if (*pp != 'p' && *pp != 'P') return false;
+    const long k = pp - d0;
+    if (k < 8 || k > 15) return false;
+    std::uint64_t first, last;
+    if (!hex8(d0, first) || !hex8(pp - 8, last)) return false;
+    const int tail = static_cast<int>(4 * (k - 8));
+    const std::uint64_t fraction = (first << tail) | (last & ((std::uint64_t(1) << tail) - 1));
+    long e = 0;
+    if (!read_exponent_to_end(pp, end, 'p', e)) return false;
+    m = (static_cast<std::uint64_t>(lead) << (4 * k)) | fraction;
+    e2 = e - 4 * k;
+    return true;
+}
+
 // The allocation-free reading of the magnitude text t (no sign; a hex
 // float when Hex, after its "0x"): true and d set (+0 for a zero) when t is
 // a plain hex float or decimal whose value is exactly a binary64 value,
@@ -403,6 +455,16 @@ bool fast_magnitude(std::string_view t, double& d) noexcept {
     std::uint64_t m = 0;
     long sig = 0, frac = 0, e = 0;
     bool any = false;
+    if (Hex) {
+        long e2 = 0;
+        if (hex_a_shape(p, end, m, e2)) {
+            if (m == 0) {
+                d = 0.0;
+                return true;
+            }
+            return dyadic_double(m, e2, d);
+        }
+    }
     read_mantissa<Hex>(p, end, m, sig, frac, any);
     if (!any || sig > (Hex ? 16 : 19)) return false;
     if (!read_exponent_to_end(p, end, Hex ? 'p' : 'e', e)) return false;

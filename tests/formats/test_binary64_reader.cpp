@@ -96,6 +96,26 @@ BOOST_AUTO_TEST_CASE(hex_values_by_hand) {
     accepts_hex("-0x1.fffffffffffffp+0", -(2.0 - std::ldexp(1.0, -52)));
 }
 
+// The "%a" shape (one digit, '.', 8 to 15 digits, exponent) is read eight
+// digits at a time: its boundaries, by hand.
+BOOST_AUTO_TEST_CASE(hex_printf_shape_by_hand) {
+    accepts_hex("0x1.00000001p+0", 1.0 + std::ldexp(1.0, -32));        // k = 8: 33 bits
+    accepts_hex("0X1.00000001P+0", 1.0 + std::ldexp(1.0, -32));
+    accepts_hex("0x1.fffffffffffff00p+0", 2.0 - std::ldexp(1.0, -52));  // k = 15, 53 bits
+    accepts_hex("0x1.123456789abcdp-1", std::ldexp(static_cast<double>(0x1123456789abcdULL), -53));
+    accepts_hex("0x0.123456789abcdp-1022", std::ldexp(static_cast<double>(0x123456789abcdULL), -1074));
+    accepts_hex("0xA.BCDEF0123p+4", std::ldexp(static_cast<double>(0xABCDEF0123ULL), 4 - 36));
+    accepts_hex("0x0.00000000p+5", 0.0);
+    for (const char* t : {"0x1.000000000000001p+0",   // k = 15: 1 + 2^-60, 61 bits
+                          "0xf.fffffffffffffp+0",     // 4 + 52 = 56 bits
+                          "0x1.0000000g000000p+0",    // not a hex digit
+                          "0x1.00000000p+1000000",    // exponent out of range
+                          "0x1.00000000p+",           // no exponent digits
+                          "0x1.0000.0000p+0", "0x1.00000000pp+0"})
+        declines(t, NumberMode::exact);
+    BOOST_TEST(error_of("0x1.0000000g000000p+0") == "unexpected 'g' at position 12");
+}
+
 BOOST_AUTO_TEST_CASE(hex_zeros_are_plus_zero) {
     for (const char* z : {"0x0p+0", "-0x0p+0", "+0x0", "0x0.000p-5", "-0x.0p0", "0x0p+100000", "0x0p-100000"}) {
         double d = -1.0;

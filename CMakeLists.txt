@@ -65,7 +65,7 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/alhazen_vers
 #   paths    : fast path, filters, certified path, batches -> core
 #   formats  : number text, record reading, JSON/CSV writing, output files -> core
 #   datasets : families, generate, manifest, verify, plots -> paths, formats, core
-#   ellipsoid: the reflection point on an ellipsoid, datums         -> core
+#   ellipsoid: the reflection point on an ellipsoid, datums         -> paths, core
 # alhazen::alhazen links them all.  CGAL (header-only) reaches one translation
 # unit only: the object library alhazen_core_cgal (src/core/isolation.cpp),
 # whose objects go into alhazen_core; the installed archives need GMP and
@@ -108,7 +108,12 @@ target_link_libraries(alhazen_formats PUBLIC alhazen_core)
 target_link_libraries(alhazen_datasets PUBLIC alhazen_paths alhazen_formats alhazen_core)
 # ellipsoid: the reflection point on an ellipsoid (docs/ellipsoid.md); the sphere's exact
 # classifier (core) is used for the quartic flags on A = B = C only.
-target_link_libraries(alhazen_ellipsoid PUBLIC alhazen_core)
+# The floating-point filter (ell_filter.cpp, ell_krawczyk_dd.cpp) uses the paths' interval
+# types (header-only) and endpoint writer, and calls sqrt on its hot path like the paths.
+target_link_libraries(alhazen_ellipsoid PUBLIC alhazen_paths alhazen_core)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/ellipsoid/ell_filter.cpp
+  ${PROJECT_SOURCE_DIR}/src/ellipsoid/ell_krawczyk_dd.cpp ${PROJECT_SOURCE_DIR}/src/ellipsoid/ell_approx.cpp
+  PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 add_library(alhazen INTERFACE)
 target_link_libraries(alhazen INTERFACE ${ALHAZEN_COMPONENT_TARGETS})

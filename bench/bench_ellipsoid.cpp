@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
     for (datasets::Family f : {datasets::Family::gnss_leo, datasets::Family::gnss_aircraft,
                                datasets::Family::gnss_surface}) {
         std::vector<double> cs, ce, fs, fe;
+        CertifiedStats st;
         long max_ulps = 0, within1 = 0, cmp = 0, nan = 0;
         double max_m = 0;
         for (int i = 0; i < count; ++i) {
@@ -74,7 +75,7 @@ int main(int argc, char** argv) {
             double t0 = now_us();
             Result rs = solve(q, Path::certified);
             double t1 = now_us();
-            Result re = solve_ellipsoid(e, Path::certified);
+            Result re = solve_ellipsoid(e, Path::certified, SolveOptions{}, &st);
             double t2 = now_us();
             FastResult a = solve_fast(dq);
             double t3 = now_us();
@@ -104,8 +105,17 @@ int main(int argc, char** argv) {
         std::printf("%-14s %6ld | %5.1f/%5.1f %11s %5.1f/%5.1f %8.1f | %10.2f %10.2f %8.1f\n", datasets::family_name(f),
                     cmp, a.median, a.p90, "", b.median, b.p90, b.median / a.median, c.median, d.median,
                     d.median / c.median);
-        std::printf("%-14s fast WGS84 vs certified: %ld declined (NaN); of the others max %ld ulp, %.1f%% within 1 ulp, max %.3g m\n",
+        std::printf("%-14s fast WGS84 vs certified: %ld NaN; of the others max %ld ulp, %.1f%% within 1 ulp, max %.3g m\n",
                     "", nan, max_ulps, cmp ? 100.0 * static_cast<double>(within1) / static_cast<double>(cmp) : 0.0, max_m);
+        std::printf("%-14s certified WGS84: %llu queries, fallback rate %.3g (%llu to the MPFR path;", "",
+                    static_cast<unsigned long long>(st.queries),
+                    st.queries ? static_cast<double>(st.solve_fallbacks) / static_cast<double>(st.queries) : 0.0,
+                    static_cast<unsigned long long>(st.solve_fallbacks));
+        for (int k = 0; k < fallback_reason_count; ++k)
+            if (st.fallback_by_reason[k])
+                std::printf(" %s %llu", to_string(static_cast<FallbackReason>(k)),
+                            static_cast<unsigned long long>(st.fallback_by_reason[k]));
+        std::printf("), %llu classifications by GMP\n", static_cast<unsigned long long>(st.classify_fallbacks));
     }
     return 0;
 }

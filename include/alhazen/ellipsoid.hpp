@@ -48,17 +48,25 @@ Classification classify_ellipsoid(const EllipsoidQuery& q);
 
 /// Returns the certified answer: status and flags as classify_ellipsoid; when
 /// reflects, N correctly rounded to binary64 and (opt.want_enclosure)
-/// enclosures of width <= 2^-opt.bits.  Path::exact and Path::certified both
-/// use the certified MPFR method of docs/ellipsoid.md ("Certification"); the
-/// answer is the same.  Path::fast: see solve_ellipsoid_fast.
+/// enclosures of width <= 2^-opt.bits.  Path::exact: the certified MPFR method
+/// of docs/ellipsoid.md (§4, "Certification"), no floating-point shortcut.
+/// Path::certified: the floating-point filter first (§9: double-double interval
+/// Krawczyk), the MPFR method when the filter cannot decide; the same status,
+/// flags, N and n_exact as Path::exact (enclosure endpoints may differ: each
+/// contains N and has width <= 2^-bits).  Path::fast: see solve_ellipsoid_fast.
 /// opt.want_algebraic is not supported (ignored: has_algebraic stays false).
 Result solve_ellipsoid(const EllipsoidQuery& q, Path path = Path::certified, const SolveOptions& opt = {});
 
-/// The fast path: exact classification, N approximated in double (Newton on
-/// the KKT system; docs/ellipsoid.md, "Fast path"); no enclosure.  Any exact
-/// inputs are accepted (the reduction is exact; the iteration runs on the
-/// doubles nearest to the reduced data).  n is (NaN, NaN, NaN) in the rare
-/// case the iteration did not converge (never an unconverged value).
+/// As above; on Path::certified, stats (when not null) counts the queries, the
+/// classifications the filter left to GMP and the answers it left to the MPFR
+/// method, by reason (docs/ellipsoid.md §9 lists what each FallbackReason means here).
+Result solve_ellipsoid(const EllipsoidQuery& q, Path path, const SolveOptions& opt, CertifiedStats* stats);
+
+/// The fast path: exact classification (the filter's interval predicates, else
+/// GMP), N approximated by Newton's method on the KKT system in double with a
+/// last step in double-double (docs/ellipsoid.md §7); no enclosure.  Any exact
+/// inputs are accepted.  N is never NaN for a reflecting query: when the double
+/// iteration does not converge, the certified N is returned.
 FastResult solve_ellipsoid_fast(const EllipsoidQuery& q);
 
 /// Quantities GNSS users need, derived from a reflecting Result (docs/ellipsoid.md,

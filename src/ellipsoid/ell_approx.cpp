@@ -153,6 +153,106 @@ bool newton(const LocalFrame& f, V3d& dl, double& mu, bool& quadratic) {
 
 }  // namespace
 
+bool newton_quick(const LocalFrame& f, V3d& dl, double& mu, double J[4][4]) noexcept {
+    if (!project(f, dl)) return false;
+    Eval e;
+    if (!evaluate(f, dl, e)) return false;
+    bool converged = false;
+    for (int iter = 0; iter < 12; ++iter) {
+        double M[4][5];
+        const double irl = 1.0 / e.rl, irs = 1.0 / e.rs;
+        for (int i = 0; i < 3; ++i) {  // the Jacobian as in newton()
+            for (int j = 0; j < 3; ++j)
+                M[i][j] = -((i == j) - e.u[i] * e.u[j]) * irl - ((i == j) - e.v[i] * e.v[j]) * irs -
+                          (i == j ? e.mu * f.d[i] : 0.0);
+            M[i][3] = -e.n[i];
+            M[i][4] = -e.r[i];
+            M[3][i] = e.n[i];
+        }
+        M[3][3] = 0.0;
+        M[3][4] = -gfun(f, dl) / 2.0;
+        for (int i = 0; i < 4; ++i)
+            for (int j = 0; j < 4; ++j) J[i][j] = M[i][j];
+        if (converged) {  // J is the Jacobian at the final iterate
+            mu = e.mu;
+            return mu > 0 && std::isfinite(mu);
+        }
+        double z[4];
+        if (!solve4(M, z)) return false;
+        V3d X;
+        for (int i = 0; i < 3; ++i) X[i] = f.P[i] + dl[i];
+        // A correction <= 2^-30 relative: quadratic convergence puts the next iterate near the
+        // double floor; the step is taken and the loop ends after J is formed there (the
+        // double-double steps that follow remove what is left).
+        converged = std::fmax(std::fmax(std::fabs(z[0]), std::fabs(z[1])), std::fabs(z[2])) <= 0x1p-30 * vmax(X);
+        for (int i = 0; i < 3; ++i) dl[i] += z[i];
+        if (!project(f, dl) || !evaluate(f, dl, e)) return false;
+    }
+    return false;
+}
+
+bool solve_linear4(const double J[4][4], const double b[4], double z[4]) noexcept {
+    double M[4][5];
+    for (int i = 0; i < 4; ++i) {
+        for (int j = 0; j < 4; ++j) M[i][j] = J[i][j];
+        M[i][4] = b[i];
+    }
+    return solve4(M, z);
+}
+
+void start_point(const LocalFrame& f, V3d& dl) noexcept {
+    V3d sp, lp;
+    for (int i = 0; i < 3; ++i) {
+        const double r = std::sqrt(f.d[i]);
+        sp[i] = (f.P[i] + f.sp[i]) * r;
+        lp[i] = (f.P[i] + f.lp[i]) * r;
+    }
+    dl = {0.0, 0.0, 0.0};
+    const double ns = std::sqrt(dot(sp, sp)), nl = std::sqrt(dot(lp, lp));
+    if (!(ns > 0 && nl > 0 && std::isfinite(ns) && std::isfinite(nl))) return;
+    double hs = std::fmax(ns - 1.0, 0.0), hl = std::fmax(nl - 1.0, 0.0);
+    if (f.inf) hs = 0.0, hl = 1.0;
+    V3d w;
+    for (int i = 0; i < 3; ++i) w[i] = hl * sp[i] / ns + hs * lp[i] / nl;
+    if (!(dot(w, w) > 0)) w = sp;
+    const double wn = std::sqrt(qf(f.d, {w[0] / std::sqrt(f.d[0]), w[1] / std::sqrt(f.d[1]), w[2] / std::sqrt(f.d[2])}));
+    if (hs == 0.0 || hl == 0.0 || !(wn > 0)) return;
+    for (int i = 0; i < 3; ++i) dl[i] = w[i] / std::sqrt(f.d[i]) / wn - f.P[i];
+    // Refined in T-coordinates: the reflection point of s' and l' on the unit sphere (it lies
+    // on the great circle through their directions), by Newton's method on the angle along that
+    // circle (a rotation by atan(delta) per step, no trigonometric call), from the flat-mirror
+    // direction w.  It differs from the answer on E by about the flattening: Newton's method on
+    // the KKT system then needs fewer steps.  Any failure keeps the flat-mirror start.
+    const V3d sh{sp[0] / ns, sp[1] / ns, sp[2] / ns}, lh{lp[0] / nl, lp[1] / nl, lp[2] / nl};
+    const double ct = dot(sh, lh);
+    V3d eh{lh[0] - ct * sh[0], lh[1] - ct * sh[1], lh[2] - ct * sh[2]};
+    const double st = std::sqrt(dot(eh, eh));
+    if (!(st > 0x1p-20)) return;
+    for (double& x : eh) x /= st;
+    const double wl = std::sqrt(dot(w, w));
+    double c = dot(w, sh) / wl, s = dot(w, eh) / wl;
+    const double lc = nl * ct, ls = nl * st;  // l' in the (sh, eh) plane; s' = (ns, 0)
+    bool done = false;
+    for (int k = 0; k < 8 && !done; ++k) {
+        const double ax = c - ns, ay = s, bx = c - lc, by = s - ls;
+        const double a = std::sqrt(ax * ax + ay * ay), b = std::sqrt(bx * bx + by * by);
+        const double pa = -s * ax + c * ay, pb = -s * bx + c * by;  // X' . A, X' . B with X' = (-s, c)
+        const double g = pa / a + pb / b;
+        const double gp = (1.0 - (c * ax + s * ay)) / a - pa * pa / (a * a * a) + (1.0 - (c * bx + s * by)) / b -
+                          pb * pb / (b * b * b);
+        const double delta = -g / gp;
+        if (!(gp > 0) || !std::isfinite(delta) || std::fabs(delta) > 0.5) return;
+        const double r = 1.0 / std::sqrt(1.0 + delta * delta), cn = (c - s * delta) * r;
+        s = (s + c * delta) * r;
+        c = cn;
+        done = std::fabs(delta) <= 0x1p-30;
+    }
+    if (!done) return;
+    V3d t;
+    for (int i = 0; i < 3; ++i) t[i] = (c * sh[i] + s * eh[i]) / std::sqrt(f.d[i]);
+    for (int i = 0; i < 3; ++i) dl[i] = t[i] - f.P[i];
+}
+
 bool approximate_kkt(const LocalFrame& f, V3d& dl, double& mu, bool* quadratic) noexcept {
     bool qd = false;
     auto newton = [&](const LocalFrame& fr, V3d& d, double& m) {
@@ -169,16 +269,7 @@ bool approximate_kkt(const LocalFrame& f, V3d& dl, double& mu, bool* quadratic) 
     }
     const double ns = std::sqrt(dot(sp, sp)), nl = std::sqrt(dot(lp, lp));
     if (ns > 0 && nl > 0 && std::isfinite(ns) && std::isfinite(nl)) {
-        double hs = std::fmax(ns - 1.0, 0.0), hl = std::fmax(nl - 1.0, 0.0);
-        if (f.inf) hs = 0.0, hl = 1.0;  // the foot of S: the flat-mirror split with hl -> infinity
-        V3d w;
-        for (int i = 0; i < 3; ++i) w[i] = hl * sp[i] / ns + hs * lp[i] / nl;
-        if (!(dot(w, w) > 0)) w = sp;
-        // delta = X0 - P; when the receiver or the light is the nearer point, the start is
-        // (close to) its foot P, and delta is then computed without cancellation.
-        const double wn = std::sqrt(qf(f.d, {w[0] / std::sqrt(f.d[0]), w[1] / std::sqrt(f.d[1]), w[2] / std::sqrt(f.d[2])}));
-        for (int i = 0; i < 3; ++i) dl[i] = w[i] / std::sqrt(f.d[i]) / wn - f.P[i];
-        if (hs == 0.0 || hl == 0.0 || !(wn > 0)) dl = {0.0, 0.0, 0.0};
+        start_point(f, dl);
         if (newton(f, dl, mu)) return true;
         dl = {0.0, 0.0, 0.0};  // the foot P itself
         if (newton(f, dl, mu)) return true;

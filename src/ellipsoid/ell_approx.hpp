@@ -43,4 +43,19 @@ struct LocalFrame {
 /// the fast path returns N only then.
 bool approximate_kkt(const LocalFrame& f, V3d& delta, double& mu, bool* quadratic = nullptr) noexcept;
 
+/// The flat-mirror start of approximate_kkt (the offset delta from P; 0 when undefined).
+void start_point(const LocalFrame& f, V3d& delta) noexcept;
+
+/// Plain Newton's method from delta (no damping: the filter's first stage,
+/// ell_filter.hpp): X projected onto the surface and mu reset to its least-squares
+/// value after each step; returns true when a correction <= 2^-30 relative was
+/// reached within 12 steps with mu > 0 (the step is taken), and J = the Jacobian of F
+/// (rows: F's components; columns: X, mu) at the final iterate.  False otherwise
+/// (the caller then uses approximate_kkt).  Only an approximation.
+bool newton_quick(const LocalFrame& f, V3d& delta, double& mu, double J[4][4]) noexcept;
+
+/// Solves J z = b (4 x 4, Gaussian elimination with partial pivoting, double);
+/// false when a pivot is 0 or z is not finite.
+bool solve_linear4(const double J[4][4], const double b[4], double z[4]) noexcept;
+
 }  // namespace alhazen::ellipsoid

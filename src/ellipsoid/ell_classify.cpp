@@ -27,8 +27,6 @@
 
 namespace alhazen::ellipsoid {
 
-namespace {
-
 void require_finite_fields(const EllipsoidQuery& q) {
     const Number* v[12] = {&q.s[0], &q.s[1], &q.s[2], &q.l[0], &q.l[1], &q.l[2],
                            &q.center[0], &q.center[1], &q.center[2], &q.axes[0], &q.axes[1], &q.axes[2]};
@@ -40,6 +38,8 @@ void require_finite_fields(const EllipsoidQuery& q) {
                                         " (every input must be finite)");
         }
 }
+
+namespace {
 
 // Exponent e with 2^(e-1) < m <= 2^e for a positive rational m.
 long ceil_log2(const mpq_class& m) {

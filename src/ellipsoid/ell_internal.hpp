@@ -33,6 +33,9 @@ struct ExactSetup {
     std::array<mpq_class, 3> ss, sl, sd;  ///< s 2^-e, l 2^-e, d_i 2^(2e)
 };
 
+/// Throws std::invalid_argument naming the first NaN or infinite input field.
+void require_finite_fields(const EllipsoidQuery& q);
+
 /// Builds the setup (require_finite first: std::invalid_argument naming the field).
 ExactSetup make_setup(const EllipsoidQuery& q);
 

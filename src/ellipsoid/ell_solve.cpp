@@ -15,8 +15,15 @@
 //      enclosures of increasing precision; past the precision cap
 //      (max(2 bits, 2048) + 64) the solve throws "undecided: ..." (§6): the
 //      one documented outcome where no N is returned — never a guess.
-//   Path::fast: exact classification, closed forms rounded exactly, the
-//   double Newton approximation otherwise (ell_approx.hpp).
+//   That is Path::exact.  Path::certified first runs the floating-point filter
+//   (ell_filter.hpp, docs/ellipsoid.md §9): interval classification, double /
+//   double-double approximation, Krawczyk's test in double-double intervals,
+//   the rounding test and enclosures on a dyadic grid; any decline runs the
+//   steps above (counted per reason in CertifiedStats).
+//   Path::fast (§7): the filter's classification and double-double
+//   approximation, rounded once; otherwise exact classification, closed forms
+//   rounded exactly, the damped double iteration, and the certified N when
+//   that declines (never NaN for a reflecting query).
 #include <gmpxx.h>
 #include <mpfr.h>
 
@@ -29,8 +36,10 @@
 #include "core/interval.hpp"
 #include "core/resources.hpp"
 #include "core/rounding.hpp"
+#include "paths/endpoints.hpp"
 #include "ellipsoid/ell_approx.hpp"
 #include "ellipsoid/ell_certify.hpp"
+#include "ellipsoid/ell_filter.hpp"
 #include "ellipsoid/ell_internal.hpp"
 
 namespace alhazen::ellipsoid {
@@ -212,17 +221,10 @@ namespace alhazen {
 
 using namespace ellipsoid;
 
-Result solve_ellipsoid(const EllipsoidQuery& q, Path path, const SolveOptions& opt) {
-    if (opt.bits < 1 || opt.bits > max_bits)
-        throw std::invalid_argument("bits must be from 1 to " + std::to_string(max_bits) + ", got " +
-                                    std::to_string(opt.bits));
-    if (path == Path::fast) {
-        const FastResult f = solve_ellipsoid_fast(q);
-        Result r;
-        r.classification = f.classification;
-        r.n = f.n;
-        return r;
-    }
+namespace {
+
+// The MPFR path (Path::exact, and the certified path's fallback): steps 1-3 of the file comment.
+Result solve_mpfr(const EllipsoidQuery& q, const SolveOptions& opt) {
     core::RecordBudget budget;
     const ExactSetup st = make_setup(q);
     Result r;
@@ -259,7 +261,50 @@ Result solve_ellipsoid(const EllipsoidQuery& q, Path path, const SolveOptions& o
     return r;
 }
 
-FastResult solve_ellipsoid_fast(const EllipsoidQuery& q) {
+Result mpfr_fallback(const EllipsoidQuery& q, const SolveOptions& opt, CertifiedStats* stats, FallbackReason why) {
+    if (stats) {
+        ++stats->solve_fallbacks;
+        ++stats->fallback_by_reason[static_cast<int>(why)];
+    }
+    return solve_mpfr(q, opt);
+}
+
+// The largest bits the filter serves (its enclosures are ~2^-70 wide on the Earth).
+constexpr int filter_max_bits = 100;
+
+// The certified path (docs/ellipsoid.md §9): the floating-point filter, else the MPFR path.
+Result solve_filtered(const EllipsoidQuery& q, const SolveOptions& opt, CertifiedStats* stats) {
+    require_finite_fields(q);
+    DoubleSetup ds;
+    if (!make_double_setup(q, ds)) {
+        if (stats && !is_double_ellipsoid_query(q)) ++stats->non_double_inputs;
+        return mpfr_fallback(q, opt, stats, FallbackReason::scaling);
+    }
+    Result r;
+    if (!classify_double(ds, r.classification)) {
+        if (stats) ++stats->classify_fallbacks;
+        return mpfr_fallback(q, opt, stats, FallbackReason::other_flag);
+    }
+    if (r.classification.status != Status::reflects) return r;
+    if (opt.want_enclosure && opt.bits > filter_max_bits) return mpfr_fallback(q, opt, stats, FallbackReason::options);
+    if (has_symmetric_coordinate(ds)) return mpfr_fallback(q, opt, stats, FallbackReason::other_flag);
+    KktPoint m;
+    if (!approximate_dd(ds, m)) return mpfr_fallback(q, opt, stats, FallbackReason::convergence);
+    std::array<paths::DI, 3> n;
+    if (!certify_dd(ds, m, n)) return mpfr_fallback(q, opt, stats, FallbackReason::certificate);
+    for (int i = 0; i < 3; ++i) {
+        if (!paths::di_round_nearest(n[i], r.n[i])) return mpfr_fallback(q, opt, stats, FallbackReason::rounding);
+        if (opt.want_enclosure &&
+            (!(2.0 * n[i].r <= std::ldexp(1.0, -(opt.bits + 1))) ||
+             !paths::endpoints(n[i], -(opt.bits + 3), r.enclosure[i].lo, r.enclosure[i].hi)))
+            return mpfr_fallback(q, opt, stats, FallbackReason::enclosure);
+    }
+    r.n_exact = false;  // as the MPFR path: no coordinate fixed by symmetry, no rational candidate asked for
+    return r;
+}
+
+// The fast path of before the filter (exact classification in GMP); NaN when unconverged.
+FastResult solve_fast_exact(const EllipsoidQuery& q) {
     core::RecordBudget budget;
     const ExactSetup st = make_setup(q);
     FastResult r;
@@ -284,6 +329,51 @@ FastResult solve_ellipsoid_fast(const EllipsoidQuery& q) {
         // C_i + 2^e X_i formed exactly, rounded once (mpq's get_d truncates).
         r.n[i] = core::round_rational(symmetric_zero(st, i) ? st.c[i]
                                                             : mpq_class(st.c[i] + mpq_class(X[i]) * scale_pow2(st.e)));
+    return r;
+}
+
+}  // namespace
+
+Result solve_ellipsoid(const EllipsoidQuery& q, Path path, const SolveOptions& opt, CertifiedStats* stats) {
+    if (opt.bits < 1 || opt.bits > max_bits)
+        throw std::invalid_argument("bits must be from 1 to " + std::to_string(max_bits) + ", got " +
+                                    std::to_string(opt.bits));
+    if (path == Path::fast) {
+        const FastResult f = solve_ellipsoid_fast(q);
+        Result r;
+        r.classification = f.classification;
+        r.n = f.n;
+        return r;
+    }
+    if (path == Path::exact) return solve_mpfr(q, opt);
+    if (stats) ++stats->queries;
+    return solve_filtered(q, opt, stats);
+}
+
+Result solve_ellipsoid(const EllipsoidQuery& q, Path path, const SolveOptions& opt) {
+    return solve_ellipsoid(q, path, opt, nullptr);
+}
+
+FastResult solve_ellipsoid_fast(const EllipsoidQuery& q) {
+    require_finite_fields(q);
+    DoubleSetup ds;
+    FastResult r;
+    if (make_double_setup(q, ds) && classify_double(ds, r.classification)) {
+        if (r.classification.status != Status::reflects) return r;
+        KktPoint m;
+        if (!has_symmetric_coordinate(ds) && approximate_dd(ds, m)) {
+            for (int i = 0; i < 3; ++i) r.n[i] = rounded_coordinate(ds, m, i);
+            return r;
+        }
+    }
+    r = solve_fast_exact(q);
+    if (r.classification.status == Status::reflects && !(std::isfinite(r.n[0]) && std::isfinite(r.n[1]) && std::isfinite(r.n[2]))) {
+        // Never NaN for a reflecting query: the double iteration did not converge, so the
+        // certified N (correctly rounded) is the answer.
+        SolveOptions o;
+        o.want_enclosure = false;
+        r.n = solve_mpfr(q, o).n;
+    }
     return r;
 }
 

@@ -290,3 +290,117 @@ BOOST_AUTO_TEST_CASE(derived_quantities) {
         BOOST_TEST(std::fabs(std::asin(vn) * 180 / M_PI - d.elevation_deg) < 1e-10);
     }
 }
+
+// ---- 5. The floating-point filter (docs/ellipsoid.md §9) against the MPFR-only path ------------
+// Each query is solved twice: Path::certified (the double-double Krawczyk filter, falling back to
+// MPFR) and Path::exact (the MPFR method alone, which never runs the filter).  Status, flags,
+// rounded N and n_exact must be identical; each enclosure must contain N, so the two enclosures
+// of a coordinate must intersect, and the filter's must have width <= 2^-bits.  The fast path must
+// give the certified N (the same double-double approximation) and never NaN on a reflecting query.
+namespace {
+
+mpq_class endpoint_q(const Endpoint& e) {
+    NumberParse p = parse_number(e.text());
+    BOOST_REQUIRE_MESSAGE(p.ok, e.text());
+    return alhazen_test::to_q(p.value);
+}
+
+struct FilterCounts {
+    long compared = 0, reflecting = 0, by_filter = 0;
+};
+
+void compare_paths(const EllipsoidQuery& e, const std::string& what, int bits, FilterCounts& fc) {
+    BOOST_TEST_CONTEXT(what) {
+        SolveOptions opt;
+        opt.bits = bits;
+        CertifiedStats st;
+        Result rc, rx;
+        try {
+            rx = solve_ellipsoid(e, Path::exact, opt);
+        } catch (const std::runtime_error& ex) {  // "undecided" (§6): nothing to compare
+            BOOST_TEST(std::string(ex.what()).rfind("undecided: ", 0) == 0);
+            return;
+        }
+        rc = solve_ellipsoid(e, Path::certified, opt, &st);
+        ++fc.compared;
+        BOOST_TEST(st.queries == 1u);
+        BOOST_TEST(int(rc.classification.status) == int(rx.classification.status));
+        BOOST_TEST(rc.classification.flags.bits == rx.classification.flags.bits);
+        BOOST_TEST(rc.n_exact == rx.n_exact);
+        const FastResult fr = solve_ellipsoid_fast(e);
+        BOOST_TEST(int(fr.classification.status) == int(rx.classification.status));
+        BOOST_TEST(fr.classification.flags.bits == rx.classification.flags.bits);
+        if (rx.classification.status != Status::reflects) return;
+        ++fc.reflecting;
+        const bool filtered = st.solve_fallbacks == 0 && st.classify_fallbacks == 0;
+        fc.by_filter += filtered;
+        for (int k = 0; k < 3; ++k) {
+            BOOST_TEST(same_bits(rc.n[k], rx.n[k]), "N_" << k << " " << rc.n[k] << " vs " << rx.n[k]);
+            BOOST_TEST(std::isfinite(fr.n[k]));
+            if (filtered) BOOST_TEST(same_bits(fr.n[k], rc.n[k]), "fast N_" << k);
+            const mpq_class clo = endpoint_q(rc.enclosure[k].lo), chi = endpoint_q(rc.enclosure[k].hi);
+            const mpq_class xlo = endpoint_q(rx.enclosure[k].lo), xhi = endpoint_q(rx.enclosure[k].hi);
+            BOOST_TEST(clo <= chi);
+            BOOST_TEST((clo <= xhi && xlo <= chi), "enclosures of N_" << k << " are disjoint");
+            mpq_class w = chi - clo, lim(1);
+            mpq_div_2exp(lim.get_mpq_t(), lim.get_mpq_t(), static_cast<mp_bitcnt_t>(bits));
+            BOOST_TEST(w <= lim);
+        }
+    }
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(filter_matches_mpfr_path) {
+    Point wgs;
+    BOOST_REQUIRE(ellipsoid_datum("wgs84", wgs));
+    // GNSS geometry on WGS84 (the filter's target): it must answer nearly all of it itself.
+    FilterCounts gnss;
+    const long per_gnss = alhazen_test::iterations(60);
+    for (datasets::Family f : {datasets::Family::gnss_leo, datasets::Family::gnss_aircraft, datasets::Family::gnss_surface,
+                               datasets::Family::gnss_offcenter}) {
+        for (std::uint64_t i = 0; i < static_cast<std::uint64_t>(per_gnss); ++i) {
+            const Query q = to_query(datasets::make_case(f, 17, i));
+            EllipsoidQuery e = from_sphere(q);
+            e.axes = wgs;
+            compare_paths(e, std::string("wgs84 ") + datasets::family_name(f) + " #" + std::to_string(i), i % 4 ? 64 : 20,
+                          gnss);
+        }
+    }
+    std::printf("filter vs MPFR, GNSS on WGS84: %ld compared, %ld reflecting, %ld answered by the filter\n",
+                gnss.compared, gnss.reflecting, gnss.by_filter);
+    BOOST_TEST(gnss.reflecting >= gnss.compared / 3);
+    BOOST_TEST(gnss.by_filter * 100 >= gnss.reflecting * 98);
+    // Every family on a mildly triaxial ellipsoid (semi-axes R, R (1 - 2^-7), R (1 + 2^-6)): the
+    // degenerate and extreme families exercise the filter's declines (each must still agree).
+    FilterCounts all;
+    for (datasets::Family f : datasets::all_families()) {
+        for (std::uint64_t i = 0; i < static_cast<std::uint64_t>(alhazen_test::iterations(4)); ++i) {
+            const Query q = to_query(datasets::make_case(f, 19, i));
+            EllipsoidQuery e = from_sphere(q);
+            const double r = q.radius.as_double();
+            e.axes = {Number(r), Number(r - std::ldexp(r, -7)), Number(r + std::ldexp(r, -6))};
+            compare_paths(e, std::string("triaxial ") + datasets::family_name(f) + " #" + std::to_string(i), 64, all);
+        }
+    }
+    std::printf("filter vs MPFR, all families triaxial: %ld compared, %ld reflecting, %ld answered by the filter\n",
+                all.compared, all.reflecting, all.by_filter);
+    BOOST_TEST(all.by_filter > 0);
+}
+
+// The one query of the GNSS benchmark (gnss_leo, seed 7, #228) where the fast path of before
+// returned NaN: its double Newton iteration converged, but its test for evidence of quadratic
+// convergence (ell_approx.hpp) rejected the value.  The fast path now finishes with a
+// double-double step (never that test), and falls back to the certified N rather than NaN.
+BOOST_AUTO_TEST_CASE(fast_path_never_nan) {
+    Point wgs;
+    BOOST_REQUIRE(ellipsoid_datum("wgs84", wgs));
+    EllipsoidQuery e;
+    e.s = {Number(-0x1.d2239df46f9efp+18), Number(-0x1.aef0e3709201ep+21), Number(0x1.6769f54b3979fp+22)};
+    e.l = {Number(0x1.77d903e6fa53cp+24), Number(-0x1.101efaedcd51dp+23), Number(-0x1.1f7746f117d43p+22)};
+    e.axes = wgs;
+    const Result rx = solve_ellipsoid(e, Path::exact);
+    BOOST_REQUIRE(int(rx.classification.status) == int(Status::reflects));
+    const FastResult fr = solve_ellipsoid_fast(e);
+    for (int k = 0; k < 3; ++k) BOOST_TEST(same_bits(fr.n[k], rx.n[k]), "N_" << k << " " << fr.n[k] << " vs " << rx.n[k]);
+}

@@ -75,6 +75,7 @@ if [[ "$shared" == "--shared" ]]; then
     fi
     grep -q '^alhazen::solve_batch(' "$tmp/exports.txt" || { echo "FAIL: solve_batch not exported" >&2; exit 1; }
     consumers "$tmp/shared" shared
-    if ! ldd "$tmp/pc-shared" | grep -q libalhazen.so; then echo "FAIL: the consumer is not linked to libalhazen.so" >&2; exit 1; fi
+    # grep without -q: under pipefail, grep -q's early exit can kill ldd (SIGPIPE) and fail the check.
+    if ! ldd "$tmp/pc-shared" | grep libalhazen.so >/dev/null; then echo "FAIL: the consumer is not linked to libalhazen.so" >&2; exit 1; fi
 fi
 echo "consumers: PASS"

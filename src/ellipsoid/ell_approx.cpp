@@ -44,9 +44,10 @@ bool evaluate(const LocalFrame& f, const V3d& dl, Eval& e) {
     e.rs = std::sqrt(dot(ws, ws));
     if (!(e.rl > 0) || !(e.rs > 0) || (!f.inf && !std::isfinite(e.rl)) || !std::isfinite(e.rs)) return false;
     V3d w;
+    const double irl = 1.0 / e.rl, irs = 1.0 / e.rs;  // (irl = 0 at infinity: u = dir)
     for (int i = 0; i < 3; ++i) {
-        e.u[i] = f.inf ? f.dir[i] : wl[i] / e.rl;
-        e.v[i] = ws[i] / e.rs;
+        e.u[i] = f.inf ? f.dir[i] : wl[i] * irl;
+        e.v[i] = ws[i] * irs;
         w[i] = e.u[i] + e.v[i];
     }
     const double nn = dot(e.n, e.n);
@@ -65,15 +66,17 @@ bool solve4(double M[4][5], double z[4]) {
         if (!(std::fabs(M[p][c]) > 0)) return false;
         if (p != c)
             for (int k = 0; k < 5; ++k) std::swap(M[p][k], M[c][k]);
+        const double ip = 1.0 / M[c][c];
+        M[c][c] = ip;  // kept for the back substitution (column c below the pivot is not read again)
         for (int r = c + 1; r < 4; ++r) {
-            const double q = M[r][c] / M[c][c];
-            for (int k = c; k < 5; ++k) M[r][k] -= q * M[c][k];
+            const double q = M[r][c] * ip;
+            for (int k = c + 1; k < 5; ++k) M[r][k] -= q * M[c][k];
         }
     }
     for (int r = 3; r >= 0; --r) {
         double t = M[r][4];
         for (int k = r + 1; k < 4; ++k) t -= M[r][k] * z[k];
-        z[r] = t / M[r][r];
+        z[r] = t * M[r][r];
     }
     return std::isfinite(z[0]) && std::isfinite(z[1]) && std::isfinite(z[2]) && std::isfinite(z[3]);
 }
@@ -183,7 +186,8 @@ bool newton_quick(const LocalFrame& f, V3d& dl, double& mu, double J[4][4]) noex
         for (int i = 0; i < 3; ++i) X[i] = f.P[i] + dl[i];
         // A correction <= 2^-30 relative: quadratic convergence puts the next iterate near the
         // double floor; the step is taken and the loop ends after J is formed there (the
-        // double-double steps that follow remove what is left).
+        // double-double steps that follow remove what is left; 2^-20 measured too coarse:
+        // the double-double steps then stall on ill-conditioned GNSS geometry).
         converged = std::fmax(std::fmax(std::fabs(z[0]), std::fabs(z[1])), std::fabs(z[2])) <= 0x1p-30 * vmax(X);
         for (int i = 0; i < 3; ++i) dl[i] += z[i];
         if (!project(f, dl) || !evaluate(f, dl, e)) return false;
@@ -245,7 +249,7 @@ void start_point(const LocalFrame& f, V3d& dl) noexcept {
         const double r = 1.0 / std::sqrt(1.0 + delta * delta), cn = (c - s * delta) * r;
         s = (s + c * delta) * r;
         c = cn;
-        done = std::fabs(delta) <= 0x1p-30;
+        done = std::fabs(delta) <= 0x1p-14;  // far below the flattening: enough for a start
     }
     if (!done) return;
     V3d t;

@@ -22,12 +22,12 @@
 
 #include "ellipsoid/ell_approx.hpp"
 #include "ellipsoid/ell_filter.hpp"
+#include "paths/fma_dispatch.hpp"
 
 namespace alhazen::ellipsoid {
 
 namespace {
 
-constexpr bool kF = false;
 using paths::di_add;
 using paths::di_add_d;
 using paths::di_div;
@@ -38,40 +38,42 @@ using paths::di_sub;
 
 // The arithmetic of kkt_eval: DIops encloses (the certificate), DDops approximates with
 // the same double-double midpoints and no radius (the fast path's residual).
+template <bool F>
 struct DIops {
     using T = DI;
-    static T of(const DD& x) { return di_exact(x); }
-    static T of(const DI& x) { return x; }
-    static T add(const T& a, const T& b) { return di_add<kF>(a, b); }
-    static T sub(const T& a, const T& b) { return di_sub<kF>(a, b); }
-    static T mul(const T& a, const T& b) { return di_mul<kF>(a, b); }
-    static T add_d(const T& a, double b) { return di_add_d<kF>(a, b); }
-    static T half(const T& a) { return paths::di_scale(a, 0.5); }
-    static T neg(const T& a) { return DI{DD{-a.m.h, -a.m.l}, a.r}; }
-    static T inv_sqrt(const T& a) { return di_div<kF>(di_exact(1.0), di_sqrt<kF>(a)); }
-    static bool ok(const T& a) { return a.r < HUGE_VAL; }  // +inf when not proved positive
+    ALHAZEN_INLINE static T of(const DD& x) { return di_exact(x); }
+    ALHAZEN_INLINE static T of(const DI& x) { return x; }
+    ALHAZEN_INLINE static T add(const T& a, const T& b) { return di_add<F>(a, b); }
+    ALHAZEN_INLINE static T sub(const T& a, const T& b) { return di_sub<F>(a, b); }
+    ALHAZEN_INLINE static T mul(const T& a, const T& b) { return di_mul<F>(a, b); }
+    ALHAZEN_INLINE static T add_d(const T& a, double b) { return di_add_d<F>(a, b); }
+    ALHAZEN_INLINE static T half(const T& a) { return paths::di_scale(a, 0.5); }
+    ALHAZEN_INLINE static T neg(const T& a) { return DI{DD{-a.m.h, -a.m.l}, a.r}; }
+    ALHAZEN_INLINE static T inv_sqrt(const T& a) { return di_div<F>(di_exact(1.0), di_sqrt<F>(a)); }
+    ALHAZEN_INLINE static bool ok(const T& a) { return a.r < HUGE_VAL; }  // +inf when not proved positive
 };
 
+template <bool F>
 struct DDops {
     using T = DD;
-    static T of(const DD& x) { return x; }
-    static T of(const DI& x) { return x.m; }
-    static T add(const T& a, const T& b) { return paths::dd_add<kF>(a, b); }
-    static T sub(const T& a, const T& b) { return paths::dd_sub<kF>(a, b); }
-    static T mul(const T& a, const T& b) { return paths::dd_mul<kF>(a, b); }
-    static T add_d(const T& a, double b) { return paths::dd_add_d<kF>(a, b); }
-    static T half(const T& a) { return paths::dd_scale(a, 0.5); }
-    static T neg(const T& a) { return DD{-a.h, -a.l}; }
-    static T inv_sqrt(const T& a) {
-        return a.h > 0 ? paths::dd_div<kF>(DD{1.0, 0.0}, paths::dd_sqrt<kF>(a)) : DD{HUGE_VAL, 0.0};
+    ALHAZEN_INLINE static T of(const DD& x) { return x; }
+    ALHAZEN_INLINE static T of(const DI& x) { return x.m; }
+    ALHAZEN_INLINE static T add(const T& a, const T& b) { return paths::dd_add<F>(a, b); }
+    ALHAZEN_INLINE static T sub(const T& a, const T& b) { return paths::dd_sub<F>(a, b); }
+    ALHAZEN_INLINE static T mul(const T& a, const T& b) { return paths::dd_mul<F>(a, b); }
+    ALHAZEN_INLINE static T add_d(const T& a, double b) { return paths::dd_add_d<F>(a, b); }
+    ALHAZEN_INLINE static T half(const T& a) { return paths::dd_scale(a, 0.5); }
+    ALHAZEN_INLINE static T neg(const T& a) { return DD{-a.h, -a.l}; }
+    ALHAZEN_INLINE static T inv_sqrt(const T& a) {
+        return a.h > 0 ? paths::dd_div<F>(DD{1.0, 0.0}, paths::dd_sqrt<F>(a)) : DD{HUGE_VAL, 0.0};
     }
-    static bool ok(const T& a) { return std::isfinite(a.h); }
+    ALHAZEN_INLINE static bool ok(const T& a) { return std::isfinite(a.h); }
 };
 
 // F over the box (x, mu) and, when J != nullptr, its Jacobian; false when |l - X| or
 // |s - X| is not proved positive (DIops) or is not positive (DDops).
 template <class O>
-bool kkt_eval(const DoubleSetup& ds, const std::array<typename O::T, 3>& x, const typename O::T& mu,
+ALHAZEN_INLINE bool kkt_eval(const DoubleSetup& ds, const std::array<typename O::T, 3>& x, const typename O::T& mu,
               std::array<typename O::T, 4>& F, typename O::T (*J)[4]) noexcept {
     using T = typename O::T;
     std::array<T, 3> wl, ws, n, u, v, d;
@@ -108,11 +110,12 @@ bool kkt_eval(const DoubleSetup& ds, const std::array<typename O::T, 3>& x, cons
     return true;
 }
 
-bool finite_dd(const DD& a) { return std::isfinite(a.h) && std::isfinite(a.l); }
+ALHAZEN_INLINE bool finite_dd(const DD& a) { return std::isfinite(a.h) && std::isfinite(a.l); }
 
-}  // namespace
 
-bool approximate_dd(const DoubleSetup& ds, KktPoint& m) noexcept {
+
+template <bool Fm>
+ALHAZEN_INLINE bool approximate_dd_t(const DoubleSetup& ds, KktPoint& m) noexcept {
     // The local frame (ell_approx.hpp) at the radial foot P of the nearer of S and L.
     LocalFrame f;
     double qs = 0, ql = 0;
@@ -126,11 +129,11 @@ bool approximate_dd(const DoubleSetup& ds, KktPoint& m) noexcept {
     DD qp{0.0, 0.0};
     for (int i = 0; i < 3; ++i) {
         f.P[i] = base[i].h * k;
-        f.sp[i] = paths::dd_round(paths::dd_add_d<kF>(ds.s[i], -f.P[i]));
-        f.lp[i] = paths::dd_round(paths::dd_add_d<kF>(ds.l[i], -f.P[i]));
-        qp = paths::dd_add<kF>(qp, paths::dd_mul<kF>(ds.d[i].m, paths::dd_exact_prod<kF>(f.P[i], f.P[i])));
+        f.sp[i] = paths::dd_round(paths::dd_add_d<Fm>(ds.s[i], -f.P[i]));
+        f.lp[i] = paths::dd_round(paths::dd_add_d<Fm>(ds.l[i], -f.P[i]));
+        qp = paths::dd_add<Fm>(qp, paths::dd_mul<Fm>(ds.d[i].m, paths::dd_exact_prod<Fm>(f.P[i], f.P[i])));
     }
-    f.qP1 = paths::dd_round(paths::dd_add_d<kF>(qp, -1.0));
+    f.qP1 = paths::dd_round(paths::dd_add_d<Fm>(qp, -1.0));
     if (!std::isfinite(k) || !std::isfinite(f.qP1)) return false;
     V3d dl;
     double mu = 0;
@@ -145,16 +148,17 @@ bool approximate_dd(const DoubleSetup& ds, KktPoint& m) noexcept {
     // double iterate: it multiplies the error by about that Jacobian's relative error (~2^-52
     // times the conditioning); certify_dd takes more steps when the certificate needs them.
     std::array<DD, 4> F;
-    if (!kkt_eval<DDops>(ds, m.x, DD{m.mu, 0.0}, F, nullptr)) return false;
+    if (!kkt_eval<DDops<Fm>>(ds, m.x, DD{m.mu, 0.0}, F, nullptr)) return false;
     double b[4], z[4];
     for (int i = 0; i < 4; ++i) b[i] = -paths::dd_round(F[i]);
     if (!solve_linear4(m.J, b, z)) return false;
-    for (int i = 0; i < 3; ++i) m.x[i] = paths::dd_add_d<kF>(m.x[i], z[i]);
+    for (int i = 0; i < 3; ++i) m.x[i] = paths::dd_add_d<Fm>(m.x[i], z[i]);
     m.mu += z[3];
     return finite_dd(m.x[0]) && finite_dd(m.x[1]) && finite_dd(m.x[2]) && m.mu > 0 && std::isfinite(m.mu);
 }
 
-bool certify_dd(const DoubleSetup& ds, const KktPoint& m0, std::array<DI, 3>& n) noexcept {
+template <bool Fm>
+ALHAZEN_INLINE bool certify_dd_t(const DoubleSetup& ds, const KktPoint& m0, std::array<DI, 3>& n) noexcept {
     KktPoint m = m0;
     // Y = J^-1, column by column (any real matrix is valid; a good one makes the test pass).
     double Y[4][4];
@@ -172,7 +176,7 @@ bool certify_dd(const DoubleSetup& ds, const KktPoint& m0, std::array<DI, 3>& n)
     for (int step = 0;; ++step) {
         const std::array<DI, 3> xm{di_exact(m.x[0]), di_exact(m.x[1]), di_exact(m.x[2])};
         std::array<DI, 4> F;
-        if (!kkt_eval<DIops>(ds, xm, di_exact(m.mu), F, nullptr)) return false;
+        if (!kkt_eval<DIops<Fm>>(ds, xm, di_exact(m.mu), F, nullptr)) return false;
         for (int i = 0; i < 4; ++i) {
             Iv acc = paths::iv_exact(0.0);
             for (int k = 0; k < 4; ++k) acc = paths::iv_add(acc, paths::iv_mul_d(paths::di_to_iv(F[k]), Y[i][k]));
@@ -180,7 +184,7 @@ bool certify_dd(const DoubleSetup& ds, const KktPoint& m0, std::array<DI, 3>& n)
         }
         const double big = std::fmax(std::fmax(std::fabs(YF[0].m), std::fabs(YF[1].m)), std::fabs(YF[2].m));
         if (step == 2 || !(big > 0x1p-96 * xs)) break;
-        for (int i = 0; i < 3; ++i) m.x[i] = paths::dd_add_d<kF>(m.x[i], -YF[i].m);
+        for (int i = 0; i < 3; ++i) m.x[i] = paths::dd_add_d<Fm>(m.x[i], -YF[i].m);
         m.mu -= YF[3].m;
         if (!(m.mu > 0)) return false;
     }
@@ -193,7 +197,7 @@ bool certify_dd(const DoubleSetup& ds, const KktPoint& m0, std::array<DI, 3>& n)
         const std::array<DI, 3> xz{DI{m.x[0], rho[0]}, DI{m.x[1], rho[1]}, DI{m.x[2], rho[2]}};
         std::array<DI, 4> FZ;
         DI JZ[4][4];
-        if (!kkt_eval<DIops>(ds, xz, DI{DD{m.mu, 0.0}, rho[3]}, FZ, JZ)) return false;
+        if (!kkt_eval<DIops<Fm>>(ds, xz, DI{DD{m.mu, 0.0}, rho[3]}, FZ, JZ)) return false;
         double rad[4];
         bool inside = true;
         for (int i = 0; i < 4 && inside; ++i) {
@@ -209,15 +213,39 @@ bool certify_dd(const DoubleSetup& ds, const KktPoint& m0, std::array<DI, 3>& n)
         if (!inside) continue;
         if (!(m.mu > rad[3])) return false;  // the multiplier is not proved positive
         for (int i = 0; i < 3; ++i)
-            n[i] = paths::di_add_d<kF>(paths::di_scale(DI{m.x[i], rad[i]}, ds.up), ds.c[i]);
+            n[i] = paths::di_add_d<Fm>(paths::di_scale(DI{m.x[i], rad[i]}, ds.up), ds.c[i]);
         return true;
     }
     return false;
 }
 
+bool approx_generic(const DoubleSetup& ds, KktPoint& m) noexcept { return approximate_dd_t<false>(ds, m); }
+ALHAZEN_TARGET_FMA bool approx_fma(const DoubleSetup& ds, KktPoint& m) noexcept { return approximate_dd_t<true>(ds, m); }
+bool certify_generic(const DoubleSetup& ds, const KktPoint& m, std::array<DI, 3>& n) noexcept {
+    return certify_dd_t<false>(ds, m, n);
+}
+ALHAZEN_TARGET_FMA bool certify_fma(const DoubleSetup& ds, const KktPoint& m, std::array<DI, 3>& n) noexcept {
+    return certify_dd_t<true>(ds, m, n);
+}
+
+}  // namespace
+
+// The FMA instantiation when the CPU has it (paths/fma_dispatch.hpp): both meet every bound
+// (interval.hpp's constants are those of the variant without FMA, the larger).
+bool approximate_dd(const DoubleSetup& ds, KktPoint& m) noexcept {
+    static const auto fn = paths::pick_instantiation(&approx_generic, &approx_fma);
+    return fn(ds, m);
+}
+
+bool certify_dd(const DoubleSetup& ds, const KktPoint& m, std::array<DI, 3>& n) noexcept {
+    static const auto fn = paths::pick_instantiation(&certify_generic, &certify_fma);
+    return fn(ds, m, n);
+}
+
 double rounded_coordinate(const DoubleSetup& ds, const KktPoint& m, int i) noexcept {
-    // C_i + 2^e x_i in double-double, then rounded once (+ 0.0: an exact 0 is +0).
-    return paths::dd_round(paths::dd_add_d<kF>(paths::dd_scale(m.x[i], ds.up), ds.c[i])) + 0.0;
+    // C_i + 2^e x_i in double-double (no product: the same with or without FMA), rounded once
+    // (+ 0.0: an exact 0 is +0).
+    return paths::dd_round(paths::dd_add_d<false>(paths::dd_scale(m.x[i], ds.up), ds.c[i])) + 0.0;
 }
 
 }  // namespace alhazen::ellipsoid

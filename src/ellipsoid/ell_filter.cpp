@@ -223,6 +223,12 @@ bool classify_double(const DoubleSetup& ds, Classification& out) noexcept {
 
 bool has_symmetric_coordinate(const DoubleSetup& ds) noexcept {
     // As symmetric_zero (ell_solve.cpp): a flip of the axes in `mask` fixes S and L, or swaps them.
+    // Every mask flips some axis k, which needs s_k = l_k = 0 (fixes) or s_k = -l_k (swaps): when
+    // no axis allows either, no mask does.
+    bool possible = false;
+    for (int k = 0; k < 3; ++k)
+        possible = possible || (ds.s[k].h == 0 && ds.l[k].h == 0) || same(neg(ds.s[k]), ds.l[k]);
+    if (!possible) return false;
     for (int mask = 1; mask < 8; ++mask) {
         bool fixes = true, swaps = true;
         for (int k = 0; k < 3; ++k) {

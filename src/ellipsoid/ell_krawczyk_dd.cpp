@@ -144,16 +144,28 @@ ALHAZEN_INLINE bool approximate_dd_t(const DoubleSetup& ds, KktPoint& m) noexcep
     }
     for (int i = 0; i < 3; ++i) m.x[i] = paths::dd_exact_sum(f.P[i], dl[i]);
     m.mu = mu;
-    // One Newton step with the residual in double-double and the double Jacobian of the final
-    // double iterate: it multiplies the error by about that Jacobian's relative error (~2^-52
-    // times the conditioning); certify_dd takes more steps when the certificate needs them.
-    std::array<DD, 4> F;
-    if (!kkt_eval<DDops<Fm>>(ds, m.x, DD{m.mu, 0.0}, F, nullptr)) return false;
-    double b[4], z[4];
-    for (int i = 0; i < 4; ++i) b[i] = -paths::dd_round(F[i]);
-    if (!solve_linear4(m.J, b, z)) return false;
-    for (int i = 0; i < 3; ++i) m.x[i] = paths::dd_add_d<Fm>(m.x[i], z[i]);
-    m.mu += z[3];
+    // Newton steps with the residual in double-double and the double Jacobian of the final
+    // double iterate.  A step multiplies the error by about that Jacobian's relative error,
+    // itself about the iterate's error delta (the step's correction) over the distance r to the
+    // nearer of S and L (J's entries vary like 1/r): after a step with correction z the error is
+    // about z^2 / r.  A second (and third) step is taken only while that exceeds 2^-90 (a
+    // receiver metres above E: r ~ 2^-20); certify_dd takes more steps when it needs them.
+    for (int step = 0; step < 3; ++step) {
+        std::array<DD, 4> F;
+        if (!kkt_eval<DDops<Fm>>(ds, m.x, DD{m.mu, 0.0}, F, nullptr)) return false;
+        double b[4], z[4];
+        for (int i = 0; i < 4; ++i) b[i] = -paths::dd_round(F[i]);
+        if (!solve_linear4(m.J, b, z)) return false;
+        for (int i = 0; i < 3; ++i) m.x[i] = paths::dd_add_d<Fm>(m.x[i], z[i]);
+        m.mu += z[3];
+        double rs2 = 0, rl2 = 0;
+        for (int i = 0; i < 3; ++i) {
+            rs2 += (ds.s[i].h - m.x[i].h) * (ds.s[i].h - m.x[i].h);
+            rl2 += (ds.l[i].h - m.x[i].h) * (ds.l[i].h - m.x[i].h);
+        }
+        const double zmax = std::fmax(std::fmax(std::fabs(z[0]), std::fabs(z[1])), std::fabs(z[2]));
+        if (!(zmax * zmax > 0x1p-90 * std::sqrt(std::fmin(rs2, rl2)))) break;
+    }
     return finite_dd(m.x[0]) && finite_dd(m.x[1]) && finite_dd(m.x[2]) && m.mu > 0 && std::isfinite(m.mu);
 }
 

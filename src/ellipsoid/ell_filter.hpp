@@ -63,12 +63,14 @@ struct KktPoint {
     double J[4][4]{};
 };
 
-/// Returns true and m when Newton's method converged (step 3 above).
-bool approximate_dd(const DoubleSetup& ds, KktPoint& m) noexcept;
+/// Returns true and m when Newton's method converged (step 3 above).  Its
+/// double-double arithmetic uses FMA when the CPU has it and allow_fma (both
+/// instantiations meet every bound; allow_fma = false is for the tests).
+bool approximate_dd(const DoubleSetup& ds, KktPoint& m, bool allow_fma = true) noexcept;
 
 /// Returns true and enclosures n[i] of N_i in original units when Krawczyk's
-/// test succeeds at m with mu > 0 (step 4 above).
-bool certify_dd(const DoubleSetup& ds, const KktPoint& m, std::array<DI, 3>& n) noexcept;
+/// test succeeds at m with mu > 0 (step 4 above); allow_fma as above.
+bool certify_dd(const DoubleSetup& ds, const KktPoint& m, std::array<DI, 3>& n, bool allow_fma = true) noexcept;
 
 /// N_i rounded from the approximation: RN(C_i + 2^e x_i) (the fast path).
 double rounded_coordinate(const DoubleSetup& ds, const KktPoint& m, int i) noexcept;

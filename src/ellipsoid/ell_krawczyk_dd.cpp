@@ -244,14 +244,14 @@ ALHAZEN_TARGET_FMA bool certify_fma(const DoubleSetup& ds, const KktPoint& m, st
 
 // The FMA instantiation when the CPU has it (paths/fma_dispatch.hpp): both meet every bound
 // (interval.hpp's constants are those of the variant without FMA, the larger).
-bool approximate_dd(const DoubleSetup& ds, KktPoint& m) noexcept {
+bool approximate_dd(const DoubleSetup& ds, KktPoint& m, bool allow_fma) noexcept {
     static const auto fn = paths::pick_instantiation(&approx_generic, &approx_fma);
-    return fn(ds, m);
+    return (allow_fma ? fn : &approx_generic)(ds, m);
 }
 
-bool certify_dd(const DoubleSetup& ds, const KktPoint& m, std::array<DI, 3>& n) noexcept {
+bool certify_dd(const DoubleSetup& ds, const KktPoint& m, std::array<DI, 3>& n, bool allow_fma) noexcept {
     static const auto fn = paths::pick_instantiation(&certify_generic, &certify_fma);
-    return fn(ds, m, n);
+    return (allow_fma ? fn : &certify_generic)(ds, m, n);
 }
 
 double rounded_coordinate(const DoubleSetup& ds, const KktPoint& m, int i) noexcept {

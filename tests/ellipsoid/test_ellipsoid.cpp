@@ -21,6 +21,7 @@
 #include "alhazen/alhazen.hpp"
 #include "alhazen/ellipsoid.hpp"
 #include "datasets/families.hpp"
+#include "ellipsoid/ell_filter.hpp"
 #include "support/exact_input.hpp"
 #include "support/mpfr_interval.hpp"
 #include "support/random.hpp"
@@ -403,4 +404,46 @@ BOOST_AUTO_TEST_CASE(fast_path_never_nan) {
     BOOST_REQUIRE(int(rx.classification.status) == int(Status::reflects));
     const FastResult fr = solve_ellipsoid_fast(e);
     for (int k = 0; k < 3; ++k) BOOST_TEST(same_bits(fr.n[k], rx.n[k]), "N_" << k << " " << fr.n[k] << " vs " << rx.n[k]);
+}
+
+// Both instantiations of the filter's double-double stages (with and without FMA; the CPU picks
+// one at run time, so the other is checked here): on GNSS geometry each certifies, and its
+// enclosures round to the MPFR path's N (computed without the filter).
+BOOST_AUTO_TEST_CASE(filter_instantiations_agree) {
+    Point wgs;
+    BOOST_REQUIRE(ellipsoid_datum("wgs84", wgs));
+    long certified[2] = {0, 0}, reflecting = 0;
+    for (std::uint64_t i = 0; i < static_cast<std::uint64_t>(alhazen_test::iterations(40)); ++i) {
+        const Query q = to_query(datasets::make_case(datasets::Family::gnss_leo, 23, i));
+        EllipsoidQuery e = from_sphere(q);
+        e.axes = wgs;
+        ellipsoid::DoubleSetup ds;
+        Classification c;
+        BOOST_REQUIRE(ellipsoid::make_double_setup(e, ds));
+        BOOST_REQUIRE(ellipsoid::classify_double(ds, c));
+        if (c.status != Status::reflects) continue;
+        ++reflecting;
+        SolveOptions o;
+        o.want_enclosure = false;
+        const Result rx = solve_ellipsoid(e, Path::exact, o);
+        for (int fma = 0; fma < 2; ++fma) {
+            ellipsoid::KktPoint m;
+            std::array<paths::DI, 3> n;
+            if (!ellipsoid::approximate_dd(ds, m, fma == 1) || !ellipsoid::certify_dd(ds, m, n, fma == 1)) continue;
+            bool same = true;
+            for (int k = 0; k < 3; ++k) {
+                double v = 0;
+                if (paths::di_round_nearest(n[k], v)) same = same && same_bits(v, rx.n[k]);
+                // an enclosure always contains N: the MPFR N is within one rounding of its midpoint
+                const double mid = n[k].m.h + n[k].m.l;
+                BOOST_TEST(std::fabs(mid - rx.n[k]) <= std::fabs(std::nextafter(rx.n[k], 0.0) - rx.n[k]));
+            }
+            BOOST_TEST(same, "#" << i << " fma " << fma);
+            ++certified[fma];
+        }
+    }
+    std::printf("filter instantiations: %ld reflecting, certified %ld (generic) and %ld (FMA if the CPU has it)\n",
+                reflecting, certified[0], certified[1]);
+    BOOST_TEST(certified[0] * 100 >= reflecting * 98);
+    BOOST_TEST(certified[1] * 100 >= reflecting * 98);
 }

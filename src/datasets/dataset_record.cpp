@@ -110,11 +110,47 @@ struct DomRef {
     bool is_object() const noexcept { return v->is_object(); }
     DomRef item(std::size_t k) const noexcept { return DomRef{&v->items[k]}; }
     DomRef find(std::string_view key) const noexcept { return DomRef{v->find(key)}; }
+    template <class F>
+    void each_member(F&& f) const {
+        for (const auto& m : v->members) f(std::string_view(m.first), DomRef{&m.second});
+    }
 };
 
+// The members record_from reads, found in one pass over the object (the
+// first member of each name, as find() gives it).
+enum Key { k_schema, k_index, k_family_index, k_family, k_s, k_l, k_center, k_radius, k_status, k_message, k_flags,
+           k_n, k_enclosure, k_exact, key_count };
+
+int key_of(std::string_view k) noexcept {
+    switch (k.size()) {
+        case 1: return k[0] == 's' ? k_s : k[0] == 'l' ? k_l : k[0] == 'n' ? k_n : -1;
+        case 5: return k == "index" ? k_index : k == "flags" ? k_flags : k == "exact" ? k_exact : -1;
+        case 6:
+            return k == "schema" ? k_schema : k == "family" ? k_family : k == "center" ? k_center
+                 : k == "radius" ? k_radius : k == "status" ? k_status : -1;
+        case 7: return k == "message" ? k_message : -1;
+        case 9: return k == "enclosure" ? k_enclosure : -1;
+        case 12: return k == "family_index" ? k_family_index : -1;
+        default: return -1;
+    }
+}
+
 template <class R>
-bool json_uint(const R& o, const char* key, std::uint64_t& out, std::string& error) {
-    const R v = o.find(key);
+struct Members {
+    R at[key_count];
+    explicit Members(const R& o) {
+        o.each_member([this](std::string_view name, const R& v) {
+            const int k = key_of(name);
+            if (k >= 0 && !at[k]) at[k] = v;
+        });
+    }
+    // The object-like interface json_uint / json_vec use.
+    const R& find(Key k) const noexcept { return at[k]; }
+};
+
+template <class M>
+bool json_uint(const M& o, Key k, const char* key, std::uint64_t& out, std::string& error) {
+    const auto v = o.find(k);
     if (!v || v.kind() != JsonValue::Kind::number || !parse_uint(v.text(), out)) {
         error = std::string("field '") + key + "' missing or not a non-negative integer";
         return false;
@@ -127,9 +163,9 @@ bool json_double(const R& v, double& out) {
     return v && v.is_string() && parse_double_text(v.text(), out);
 }
 
-template <class R>
-bool json_vec(const R& o, const char* key, std::array<double, 3>& out, std::string& error) {
-    const R v = o.find(key);
+template <class M>
+bool json_vec(const M& o, Key k, const char* key, std::array<double, 3>& out, std::string& error) {
+    const auto v = o.find(k);
     bool ok = v && v.is_array() && v.size() == 3;
     for (int i = 0; ok && i < 3; ++i) ok = json_double(v.item(static_cast<std::size_t>(i)), out[i]);
     if (!ok) error = std::string("field '") + key + "' missing or not three number strings";
@@ -155,33 +191,34 @@ bool parse_flags(const std::vector<std::string>& names, Flags& out, std::string&
 }
 
 template <class R>
-bool record_from(const R& o, DatasetRecord& out, std::string& error, bool want_enclosure) {
-    if (!o.is_object()) return error = "not a JSON object", false;
+bool record_from(const R& obj, DatasetRecord& out, std::string& error, bool want_enclosure) {
+    if (!obj.is_object()) return error = "not a JSON object", false;
+    const Members<R> o(obj);
     out = DatasetRecord{};
     std::uint64_t schema = 0;
-    if (!json_uint(o, "schema", schema, error)) return false;
+    if (!json_uint(o, k_schema, "schema", schema, error)) return false;
     if (schema != static_cast<std::uint64_t>(dataset_schema_version))
         return error = "unsupported schema version " + std::to_string(schema), false;
-    if (!json_uint(o, "index", out.key.index, error) || !json_uint(o, "family_index", out.key.family_index, error))
+    if (!json_uint(o, k_index, "index", out.key.index, error) || !json_uint(o, k_family_index, "family_index", out.key.family_index, error))
         return false;
-    const R fam = o.find("family");
+    const R fam = o.find(k_family);
     if (!fam || !fam.is_string() || !parse_family(fam.text(), out.key.family))
         return error = "field 'family' missing or unknown", false;
-    if (!json_vec(o, "s", out.query.s, error) || !json_vec(o, "l", out.query.l, error)) return false;
-    if (o.find("center") || o.find("radius")) {
-        if (!json_vec(o, "center", out.query.center, error)) return false;
-        if (!json_double(o.find("radius"), out.query.radius)) return error = "field 'radius' missing or bad", false;
+    if (!json_vec(o, k_s, "s", out.query.s, error) || !json_vec(o, k_l, "l", out.query.l, error)) return false;
+    if (o.find(k_center) || o.find(k_radius)) {
+        if (!json_vec(o, k_center, "center", out.query.center, error)) return false;
+        if (!json_double(o.find(k_radius), out.query.radius)) return error = "field 'radius' missing or bad", false;
     }
-    const R st = o.find("status");
+    const R st = o.find(k_status);
     if (!st || !st.is_string()) return error = "field 'status' missing", false;
     if (st.text() == "error") {
         out.error = true;
-        if (const R m = o.find("message"); m && m.is_string()) out.message = std::string(m.text());
+        if (const R m = o.find(k_message); m && m.is_string()) out.message = std::string(m.text());
         return true;
     }
     if (!status_from_string(st.text(), out.classification.status))
         return error = "unknown status '" + std::string(st.text()) + "'", false;
-    const R fl = o.find("flags");
+    const R fl = o.find(k_flags);
     if (!fl || !fl.is_array()) return error = "field 'flags' missing", false;
     for (std::size_t i = 0; i < fl.size(); ++i)
         if (!fl.item(i).is_string()) return error = "field 'flags' holds a non-string", false;
@@ -189,8 +226,8 @@ bool record_from(const R& o, DatasetRecord& out, std::string& error, bool want_e
     for (std::size_t i = 0; i < fl.size(); ++i)
         if (!add_flag(fl.item(i).text(), out.classification.flags, error)) return false;
     if (out.classification.status != Status::reflects) return true;
-    if (!json_vec(o, "n", out.n, error)) return false;
-    if (const R enc = o.find("enclosure")) {
+    if (!json_vec(o, k_n, "n", out.n, error)) return false;
+    if (const R enc = o.find(k_enclosure)) {
         bool ok = enc.is_array() && enc.size() == 3;
         for (std::size_t i = 0; ok && i < 3; ++i) {
             const R p = enc.item(i);
@@ -201,7 +238,7 @@ bool record_from(const R& o, DatasetRecord& out, std::string& error, bool want_e
         if (!ok) return error = "field 'enclosure' malformed", false;
         out.has_enclosure = true;
     }
-    if (const R ex = o.find("exact")) out.exact = ex.kind() == JsonValue::Kind::boolean && ex.boolean();
+    if (const R ex = o.find(k_exact)) out.exact = ex.kind() == JsonValue::Kind::boolean && ex.boolean();
     return true;
 }
 

@@ -4,6 +4,8 @@
 
 #include <charconv>
 
+#include "formats/csv_writer.hpp"
+
 namespace alhazen::datasets {
 
 namespace {
@@ -132,6 +134,36 @@ void append_record_jsonl_fast(std::string& out, const RecordKey& key, const Doub
         }
     }
     out += r.n_exact ? "],\"exact\":true}\n" : "],\"exact\":false}\n";
+}
+
+void append_record_csv_fast(std::string& out, const RecordKey& key, const DoubleQuery& q, const Result& r) {
+    if (r.has_algebraic) return append_record_csv(out, key, q, r);
+    // Every input cell is a number or a family name: none needs CSV quoting.
+    char buf[2048];  // > 4 integers + 24 number texts of at most max_double_text bytes + commas
+    char* p = put_uint(buf, static_cast<std::uint64_t>(dataset_schema_version));
+    *p++ = ',';
+    p = put_uint(p, key.index);
+    *p++ = ',';
+    p = put(p, family_name(key.family));
+    *p++ = ',';
+    p = put_uint(p, key.family_index);
+    const bool unit = is_unit_sphere(q);
+    for (int form = 0; form < 2; ++form) {
+        auto text = [form](char* at, double v) { return form == 0 ? write_hex_double(at, v) : write_shortest_decimal(at, v); };
+        for (double v : q.s) *p++ = ',', p = text(p, v);
+        for (double v : q.l) *p++ = ',', p = text(p, v);
+        if (unit) {
+            p = put(p, ",,,,");
+        } else {
+            for (double v : q.center) *p++ = ',', p = text(p, v);
+            *p++ = ',';
+            p = text(p, q.radius);
+        }
+    }
+    *p++ = ',';
+    out.append(buf, static_cast<std::size_t>(p - buf));
+    formats::append_result_csv_cells(out, r, true);
+    out.push_back('\n');
 }
 
 }  // namespace alhazen::datasets

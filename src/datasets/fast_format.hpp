@@ -32,4 +32,9 @@ bool json_plain(std::string_view s) noexcept;
 /// Appends exactly the bytes append_record_jsonl(out, key, q, r) appends.
 void append_record_jsonl_fast(std::string& out, const RecordKey& key, const DoubleQuery& q, const Result& r);
 
+/// Appends exactly the bytes append_record_csv(out, key, q, r) appends: the
+/// input cells written here, the result cells by the formats component's
+/// buffer writer (formats::append_result_csv_cells, solve's CSV row).
+void append_record_csv_fast(std::string& out, const RecordKey& key, const DoubleQuery& q, const Result& r);
+
 }  // namespace alhazen::datasets

@@ -122,7 +122,7 @@ public:
                     case Status::invalid: ++fc.invalid; break;
                 }
                 if (opt_.format == DataFormat::csv)
-                    append_record_csv(text, key, queries[k], results[k]);
+                    append_record_csv_fast(text, key, queries[k], results[k]);
                 else
                     append_record_jsonl_fast(text, key, queries[k], results[k]);
             }

@@ -75,6 +75,11 @@ public:
         Ref item(std::size_t k) const noexcept;
         /// The first member named `key`, or a null Ref (objects only).
         Ref find(std::string_view key) const noexcept;
+        /// Calls f(name, member) for every member in order (objects only).
+        template <class F>
+        void each_member(F&& f) const {
+            for (std::uint32_t c = node().first; c != 0; c = d_->nodes_[c].next) f(d_->nodes_[c].key, Ref(d_, c));
+        }
 
     private:
         const Node& node() const noexcept { return d_->nodes_[i_]; }

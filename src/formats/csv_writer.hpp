@@ -77,6 +77,10 @@ void append_csv_cell(std::string& out, std::string_view s);
 /// Append forms of the three rows above (the same bytes, no newline; no heap
 /// allocation once `out` has grown, as the JSON append forms).
 void append_result_csv_row(std::string& out, std::uint64_t line, const Result& r, bool with_enclosure);
+/// The cells of append_result_csv_row after its line cell (from status on),
+/// for writers that put other columns first (a dataset row); only for a
+/// result without an algebraic description (r.has_algebraic false).
+void append_result_csv_cells(std::string& out, const Result& r, bool with_enclosure);
 void append_classification_csv_row(std::string& out, std::uint64_t line, const Classification& c);
 void append_error_csv_row(std::string& out, std::uint64_t line, std::string_view message, std::size_t columns);
 

@@ -160,14 +160,10 @@ void append_error_json(std::string& out, std::uint64_t line, std::string_view me
     out.push_back('}');
 }
 
-void append_result_csv_row(std::string& out, std::uint64_t line, const Result& r, bool with_enclosure) {
-    if (r.has_algebraic) {
-        out += result_csv_row(line, r, with_enclosure);
-        return;
-    }
-    Buf b;
-    b.uint(line);
-    b.put(',');
+namespace {
+
+// The result cells from status on (no algebraic description), into b / out.
+void result_csv_cells(Buf& b, std::string& out, const Result& r, bool with_enclosure) {
     b.put(to_string(r.classification.status));
     b.put(',');
     csv_flags(b, r.classification.flags);
@@ -200,6 +196,24 @@ void append_result_csv_row(std::string& out, std::uint64_t line, const Result& r
     }
     b.put(",,,,,,");  // algebraic_* (5) and message
     b.flush(out);
+}
+
+}  // namespace
+
+void append_result_csv_row(std::string& out, std::uint64_t line, const Result& r, bool with_enclosure) {
+    if (r.has_algebraic) {
+        out += result_csv_row(line, r, with_enclosure);
+        return;
+    }
+    Buf b;
+    b.uint(line);
+    b.put(',');
+    result_csv_cells(b, out, r, with_enclosure);
+}
+
+void append_result_csv_cells(std::string& out, const Result& r, bool with_enclosure) {
+    Buf b;
+    result_csv_cells(b, out, r, with_enclosure);
 }
 
 void append_classification_csv_row(std::string& out, std::uint64_t line, const Classification& c) {

@@ -1,6 +1,6 @@
 // Dataset record writing and reading (src/datasets/dataset_record.*,
-// fast_format.*, json_read.*): the fast writer's bytes equal the formats
-// component's writer's, the hex form equals glibc's printf("%a") on random
+// fast_format.*, json_read.*): the fast writers' bytes (JSONL and CSV) equal
+// the formats component's writer's, the hex form equals glibc's printf("%a") on random
 // bit patterns and edge values, records read back to the same bits, and the
 // JSON reader accepts and rejects what RFC 8259 says.
 #define BOOST_TEST_MODULE datasets_records
@@ -100,6 +100,10 @@ BOOST_AUTO_TEST_CASE(fast_writer_equals_formats_writer) {
         append_record_jsonl(a, key, q, r);
         append_record_jsonl_fast(b, key, q, r);
         BOOST_TEST_REQUIRE(a == b);
+        std::string c = "x", e = "x";  // appended after existing text
+        append_record_csv(c, key, q, r);
+        append_record_csv_fast(e, key, q, r);
+        BOOST_TEST_REQUIRE(c == e);
     }
     // Enclosure text that needs escaping falls back to the formats writer.
     Result r = sample_result(rng, Status::reflects);

@@ -12,6 +12,7 @@ endif()
 option(ALHAZEN_WERROR "Treat warnings as errors" OFF)
 option(ALHAZEN_BUILD_TESTS "Build the test suite" ON)
 option(ALHAZEN_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(ALHAZEN_BUILD_BENCH "Build the benchmark executables bench/bench_*.cpp" ON)
 set(ALHAZEN_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined or thread")
 
 include(GNUInstallDirs)
@@ -94,7 +95,10 @@ foreach(comp IN LISTS ALHAZEN_COMPONENTS)
 endforeach()
 # The true dependencies (the #includes and the symbols of each room).
 target_sources(alhazen_core PRIVATE $<TARGET_OBJECTS:alhazen_core_cgal>)
-target_include_directories(alhazen_core PRIVATE ${PROJECT_BINARY_DIR}/generated)
+# Only numbers.cpp sees the build tree's generated/ directory, so every other object's compile
+# line names no build-tree path and is the same in any build tree of the same configuration
+# (ccache reuses them: tests/consumer/run.sh's shared build after the CI build).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/core/numbers.cpp PROPERTIES INCLUDE_DIRECTORIES ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(alhazen_core PUBLIC PkgConfig::GMP PkgConfig::MPFR PRIVATE Threads::Threads)
 target_link_libraries(alhazen_paths PUBLIC alhazen_core)
 # The double kernels call sqrt on hot paths: -fno-math-errno lets it be the
@@ -145,6 +149,8 @@ if(ALHAZEN_CLI_SOURCES)
 endif()
 
 # --- Benchmarks: every bench/bench_*.cpp is an executable (figures, not tests) ---
+# (OFF in the sanitizer and fuzz presets: nothing there runs them, and bench_exact compiles CGAL.)
+if(ALHAZEN_BUILD_BENCH)
 file(GLOB ALHAZEN_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/bench_*.cpp)
 foreach(src IN LISTS ALHAZEN_BENCH_SOURCES)
   get_filename_component(name ${src} NAME_WE)
@@ -156,6 +162,7 @@ foreach(src IN LISTS ALHAZEN_BENCH_SOURCES)
     target_compile_definitions(alhazen_${name} PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK=1)
   endif()
 endforeach()
+endif()
 
 # --- Python module (python/, docs/python.md) -------------------------------------
 # ALHAZEN_PYTHON: ON builds the `alhazen` package and fails loudly when

@@ -6,7 +6,8 @@
 # Usage: scripts/run-sanitizers.sh [--subset] [--tsan]
 #   (default)  the whole test suite under ASan+UBSan
 #   --subset   the documented subset (docs/hardening.md, "Sanitizers"): the hardening, formats,
-#              cli and paths groups, with ALHAZEN_TEST_MULTIPLIER=1
+#              cli and paths groups
+# ALHAZEN_TEST_MULTIPLIER defaults to 0.25 here (a quarter of the randomized volume), set it to override.
 #   --tsan     also build the `tsan` preset and run hardening.test_threads under ThreadSanitizer
 # Fresh Debian machine: run scripts/install-deps.sh first (gcc's libasan/libubsan/libtsan come with g++).
 set -euo pipefail
@@ -22,6 +23,9 @@ for a in "$@"; do
 done
 # The sanitized CLI runs several times slower: scale the hang detectors of the hardening tests.
 export ALHAZEN_TEST_TIMEOUT_SCALE="${ALHAZEN_TEST_TIMEOUT_SCALE:-8}"
+# A quarter of the randomized volume (every test case and code path still runs; the plain build
+# runs the full volume): ASan+UBSan code is ~10x slower and CI has 30 minutes in all.
+export ALHAZEN_TEST_MULTIPLIER="${ALHAZEN_TEST_MULTIPLIER:-0.25}"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 start=$(date +%s)

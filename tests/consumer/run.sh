@@ -56,8 +56,12 @@ fi
 if [[ "$shared" == "--shared" ]]; then
     launcher=()
     command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+    # The same warning setting as BUILD_DIR's, so the library's compile lines are the same and
+    # ccache reuses BUILD_DIR's objects (scripts/run-tests.sh).
+    werror="$(sed -n 's/^ALHAZEN_WERROR:BOOL=//p' "$build/CMakeCache.txt")"
     cmake -S "$src" -B "$tmp/shared-build" -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON \
-          -DALHAZEN_BUILD_TESTS=OFF -DALHAZEN_PYTHON=OFF "${launcher[@]}" >/dev/null
+          -DALHAZEN_WERROR="${werror:-OFF}" -DALHAZEN_BUILD_TESTS=OFF -DALHAZEN_BUILD_BENCH=OFF -DALHAZEN_PYTHON=OFF \
+          "${launcher[@]}" >/dev/null
     cmake --build "$tmp/shared-build" -j2 >/dev/null
     cmake --install "$tmp/shared-build" --prefix "$tmp/shared" >/dev/null
     echo "== installed files (shared):"

@@ -115,10 +115,9 @@ BOOST_AUTO_TEST_CASE(certified_equals_exact_on_every_family) {
     const std::uint64_t seed = alhazen_test::test_seed("certified_equals_exact_on_every_family", 0xce47);
     // Degenerate families are dominated by the exact path's own cost; the generic ones are
     // cheap, so they carry most of the 100,000 cases.
-    const long base = alhazen_test::iterations(1);
     long n_total = 0;
     for (datasets::Family f : datasets::all_families()) {
-        const long n = base * (datasets::family_is_constructed(f) ? 600 : 6000);
+        const long n = alhazen_test::iterations(datasets::family_is_constructed(f) ? 600 : 6000);
         CertifiedStats fam;
         long local_fail = 0;
         for (long i = 0; i < n && local_fail < 5; ++i) {
@@ -137,7 +136,7 @@ BOOST_AUTO_TEST_CASE(certified_equals_exact_on_every_family) {
         BOOST_TEST(fam.queries == static_cast<std::uint64_t>(n));
     }
     std::printf("certified vs exact: %ld cases compared, %ld answered by the certificate\n", compared, self_answered);
-    BOOST_TEST(n_total >= 100000 * base);
+    if (alhazen_test::multiplier() >= 1.0) BOOST_TEST(n_total >= 100000);  // the stated volume
 }
 
 BOOST_AUTO_TEST_CASE(certified_equals_exact_on_random_and_rational_inputs) {

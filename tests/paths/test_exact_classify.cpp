@@ -283,7 +283,7 @@ BOOST_AUTO_TEST_CASE(fast_closed_forms_are_the_exact_bits) {
     std::mt19937_64 g(seed);
     for (long i = 0; i < alhazen_test::iterations(3000); ++i) check_fast_bits(grid_query(g), "grid #" + std::to_string(i), compared);
     std::printf("closed forms compared bit for bit: %ld\n", compared);
-    BOOST_TEST(compared > 500);
+    BOOST_TEST(compared > alhazen_test::iterations(500));  // the volume scales with ALHAZEN_TEST_MULTIPLIER
 }
 
 BOOST_AUTO_TEST_CASE(squares_are_never_proved_nonsquare) {

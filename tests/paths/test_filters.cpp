@@ -220,7 +220,7 @@ BOOST_AUTO_TEST_CASE(bounds_hold_against_exact_values) {
     const long n = alhazen_test::iterations(4000);
     for (long i = 0; i < n; ++i) worst = std::max(worst, check_bounds(random_query(g), ps, checked));
     std::printf("bounds: %ld predicate evaluations checked, worst error/bound = %.3g\n", checked, worst);
-    BOOST_TEST(checked > 50000);
+    BOOST_TEST(checked > alhazen_test::iterations(50000));  // the volume scales with ALHAZEN_TEST_MULTIPLIER
     BOOST_TEST(worst <= 1.0);
 }
 

@@ -1,6 +1,6 @@
 // Test support: a printed, overridable random seed and an iteration multiplier.
 //   ALHAZEN_TEST_SEED=<u64>        overrides the seed (default: fixed per test)
-//   ALHAZEN_TEST_MULTIPLIER=<k>    multiplies iteration counts (default 1)
+//   ALHAZEN_TEST_MULTIPLIER=<k>    multiplies iteration counts (default 1; k may be a fraction)
 #pragma once
 
 #include <cstdint>
@@ -21,12 +21,23 @@ inline std::uint64_t test_seed(const char* test_name, std::uint64_t default_seed
     return seed;
 }
 
-/// Returns `base` times ALHAZEN_TEST_MULTIPLIER (default 1, at least 1).
+/// Returns ALHAZEN_TEST_MULTIPLIER: a positive decimal (default 1; unset, unparsable or not
+/// positive reads as 1).  Fractions scale the randomized volume down: the sanitizer script runs
+/// the suite at 0.25 (docs/hardening.md, "Sanitizers"); the full volume runs in the plain build.
+inline double multiplier() {
+    double k = 1.0;
+    if (const char* e = std::getenv("ALHAZEN_TEST_MULTIPLIER")) {
+        char* end = nullptr;
+        const double v = std::strtod(e, &end);
+        if (end != e && *end == '\0' && v > 0.0 && v < 1e6) k = v;
+    }
+    return k;
+}
+
+/// Returns `base` times ALHAZEN_TEST_MULTIPLIER, rounded down, and at least 1.
 inline long iterations(long base) {
-    long k = 1;
-    if (const char* e = std::getenv("ALHAZEN_TEST_MULTIPLIER")) k = std::strtol(e, nullptr, 10);
-    if (k < 1) k = 1;
-    return base * k;
+    const double n = static_cast<double>(base) * multiplier();
+    return n < 1.0 ? 1 : static_cast<long>(n);
 }
 
 }  // namespace alhazen_test

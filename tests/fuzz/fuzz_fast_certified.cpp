@@ -3,12 +3,7 @@
 // exact solve unless the certified path needs one).
 //
 // Input decoding (every byte string is a valid query): byte 0's bit 7 says a
-// sphere is given; then each coordinate (S, L, and C, R when given) reads a
-// tag byte and a payload, tag % 4 selecting
-//   0: a small integer in [-8, 8] (1 byte)  — degenerate cases are common;
-//   1: a small dyadic m 2^e, |m| < 128, e in [-8, 7] (2 bytes);
-//   2: a raw binary64 (8 bytes; NaN and infinities become 0);
-//   3: a 16-bit mantissa times 2^e, e anywhere in the binary64 range (3 bytes).
+// sphere is given; then the query S, L (C, R) in fuzz_query.hpp's coordinate scheme.
 // Oracle (include/alhazen/paths.hpp and docs/paths.md, "Contracts"):
 //   - fast's classification (status and every flag) equals certified's, and
 //     classify()'s (GMP) whenever the double filter declined or a flag is set
@@ -34,62 +29,18 @@
 
 #include "alhazen/alhazen.hpp"
 #include "fuzz/fuzz_common.hpp"
+#include "fuzz/fuzz_query.hpp"
 #include "paths/filters.hpp"
 
 namespace {
 
 using namespace alhazen;
+using alhazen_fuzz::endpoint;
 
 #define CHECK(cond)                                                      \
     do {                                                                 \
         if (!(cond)) alhazen_fuzz::fail("fuzz_fast_certified", #cond); \
     } while (0)
-
-struct Bytes {
-    const std::uint8_t* p;
-    std::size_t n;
-    std::size_t i = 0;
-    std::uint8_t get() { return i < n ? p[i++] : 0; }
-};
-
-double coordinate(Bytes& b) {
-    const std::uint8_t tag = b.get();
-    switch (tag % 4) {
-        case 0: return static_cast<double>(static_cast<int>(b.get() % 17) - 8);
-        case 1: {
-            const int m = static_cast<int>(static_cast<std::int8_t>(b.get()));
-            const int e = static_cast<int>(b.get() % 16) - 8;
-            return std::ldexp(static_cast<double>(m), e);
-        }
-        case 2: {
-            std::uint64_t u = 0;
-            for (int k = 0; k < 8; ++k) u |= static_cast<std::uint64_t>(b.get()) << (8 * k);
-            double d;
-            std::memcpy(&d, &u, sizeof d);
-            return std::isfinite(d) ? d : 0.0;
-        }
-        default: {
-            const int m = static_cast<int>(static_cast<std::int16_t>(b.get() | (b.get() << 8)));
-            const int e = static_cast<int>(b.get() % 255) * 8 - 1090;
-            return std::ldexp(static_cast<double>(m), e);
-        }
-    }
-}
-
-mpq_class endpoint(const std::string& t) {
-    if (t.find('x') != std::string::npos) {
-        mpfr_t f;
-        mpfr_init2(f, static_cast<mpfr_prec_t>(4 * t.size() + 16));
-        CHECK(mpfr_set_str(f, t.c_str(), 0, MPFR_RNDN) == 0);
-        mpq_class q;
-        mpfr_get_q(q.get_mpq_t(), f);
-        mpfr_clear(f);
-        return q;
-    }
-    mpq_class q(t, 10);
-    q.canonicalize();
-    return q;
-}
 
 mpq_class ulp_above(double x) {
     const double a = std::fabs(x);
@@ -100,15 +51,9 @@ mpq_class ulp_above(double x) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    Bytes b{data, size};
+    alhazen_fuzz::Bytes b{data, size};
     const std::uint8_t opt_byte = b.get();
-    DoubleQuery dq;
-    for (double& v : dq.s) v = coordinate(b);
-    for (double& v : dq.l) v = coordinate(b);
-    if (opt_byte & 0x80) {
-        for (double& v : dq.center) v = coordinate(b);
-        dq.radius = coordinate(b);
-    }
+    const DoubleQuery dq = alhazen_fuzz::query(b, (opt_byte & 0x80) != 0);
     const Query q = to_query(dq);
     const FastResult f = solve_fast(dq);
     const Result c = solve_certified(q);
@@ -141,7 +86,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const mpq_class bound = ulp + (abs(mpq_class(dq.center[i])) + scale) / (mpz_class(1) << 89);
         CHECK(abs(fi - ci) <= bound);
         if (f.n[i] != c.n[i]) continue;
-        const mpq_class lo = endpoint(c.enclosure[i].lo), hi = endpoint(c.enclosure[i].hi);
+        const mpq_class lo = endpoint(c.enclosure[i].lo, "fuzz_fast_certified"), hi = endpoint(c.enclosure[i].hi, "fuzz_fast_certified");
         CHECK(lo <= hi);
         CHECK(hi - lo <= width);
         const mpq_class below = mpq_class(std::nextafter(f.n[i], -HUGE_VAL)), above = mpq_class(std::nextafter(f.n[i], HUGE_VAL));

@@ -4,16 +4,7 @@
 // Input decoding (every byte string is a valid query, so no input is
 // wasted): byte 0 selects the options (bits = 1 + b0 % 48, so enclosures
 // stay cheap; bit 6: want the algebraic description; bit 7: a sphere is
-// given), then each coordinate (S, L, and C, R when a sphere is given)
-// reads a tag byte and a payload; tag % 4 selects
-//   0: a small integer in [-8, 8]            (1 byte)
-//   1: a small dyadic m 2^e, |m| < 128, e in [-8, 7]   (2 bytes)
-//   2: a raw binary64 (8 bytes; NaN and infinities become 0)
-//   3: a 16-bit mantissa times 2^e, e anywhere in the binary64 range, so
-//      products of coordinates overflow and underflow in double  (3 bytes)
-// Missing bytes read as 0.  Small integers and dyadics hit the degenerate
-// cases (parallel, on the sphere, grazing, pole) often; raw doubles hit the
-// extremes.
+// given), then the query S, L (C, R) in fuzz_query.hpp's coordinate scheme.
 //
 // Oracle (the contract of solve_certified in include/alhazen/paths.hpp):
 //   - same status and flags as solve_exact, and as classify();
@@ -36,10 +27,12 @@
 #include <string>
 
 #include "alhazen/alhazen.hpp"
+#include "fuzz/fuzz_query.hpp"
 
 namespace {
 
 using namespace alhazen;
+using alhazen_fuzz::endpoint;
 
 [[noreturn]] void fail(const char* what) {
     std::fprintf(stderr, "fuzz_solve oracle failed: %s\n", what);
@@ -50,56 +43,6 @@ using namespace alhazen;
     do {                          \
         if (!(cond)) fail(#cond); \
     } while (0)
-
-struct Bytes {
-    const std::uint8_t* p;
-    std::size_t n;
-    std::size_t i = 0;
-    std::uint8_t get() { return i < n ? p[i++] : 0; }
-};
-
-double coordinate(Bytes& b) {
-    const std::uint8_t tag = b.get();
-    switch (tag % 4) {
-        case 0:
-            return static_cast<double>(static_cast<int>(b.get() % 17) - 8);
-        case 1: {
-            int m = static_cast<int>(static_cast<std::int8_t>(b.get()));
-            int e = static_cast<int>(b.get() % 16) - 8;
-            return std::ldexp(static_cast<double>(m), e);
-        }
-        case 2: {
-            std::uint64_t u = 0;
-            for (int k = 0; k < 8; ++k) u |= static_cast<std::uint64_t>(b.get()) << (8 * k);
-            double d;
-            std::memcpy(&d, &u, sizeof d);
-            return std::isfinite(d) ? d : 0.0;
-        }
-        default: {
-            int m = static_cast<int>(static_cast<std::int16_t>(b.get() | (b.get() << 8)));
-            int e = static_cast<int>(b.get() % 255) * 8 - 1090;  // [-1090, 942]; m < 2^15
-            return std::ldexp(static_cast<double>(m), e);
-        }
-    }
-}
-
-// Parses an enclosure endpoint: a hex float or a rational/integer.
-mpq_class endpoint(const std::string& t) {
-    if (t.find('x') != std::string::npos || t.find('X') != std::string::npos) {
-        // MPFR reads a hex float exactly at 4 bits per digit (parse_number would do too, but its
-        // input limit max_number_bits is meant for input fields, not for output endpoints).
-        mpfr_t f;
-        mpfr_init2(f, static_cast<mpfr_prec_t>(4 * t.size() + 16));
-        CHECK(mpfr_set_str(f, t.c_str(), 0, MPFR_RNDN) == 0);
-        mpq_class q;
-        mpfr_get_q(q.get_mpq_t(), f);
-        mpfr_clear(f);
-        return q;
-    }
-    mpq_class q(t, 10);
-    q.canonicalize();
-    return q;
-}
 
 struct Iv {
     mpq_class lo, hi;
@@ -129,7 +72,7 @@ void check_enclosures(const Result& r, const DoubleQuery& dq, int bits, Iv box[3
     const mpq_class width = mpq_class(1) / (mpz_class(1) << static_cast<mp_bitcnt_t>(bits));
     Iv dist2{mpq_class(0), mpq_class(0)};
     for (int i = 0; i < 3; ++i) {
-        Iv e{endpoint(r.enclosure[i].lo), endpoint(r.enclosure[i].hi)};
+        Iv e{endpoint(r.enclosure[i].lo, "fuzz_solve"), endpoint(r.enclosure[i].hi, "fuzz_solve")};
         CHECK(e.lo <= e.hi);
         CHECK(e.hi - e.lo <= width);
         if (r.n_exact) CHECK(e.lo == e.hi);
@@ -147,18 +90,12 @@ void check_enclosures(const Result& r, const DoubleQuery& dq, int bits, Iv box[3
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    Bytes b{data, size};
+    alhazen_fuzz::Bytes b{data, size};
     const std::uint8_t opt_byte = b.get();
     SolveOptions opt;
     opt.bits = 1 + opt_byte % 48;
     opt.want_algebraic = (opt_byte & 0x40) != 0;
-    DoubleQuery dq;
-    for (double& v : dq.s) v = coordinate(b);
-    for (double& v : dq.l) v = coordinate(b);
-    if (opt_byte & 0x80) {
-        for (double& v : dq.center) v = coordinate(b);
-        dq.radius = coordinate(b);
-    }
+    const DoubleQuery dq = alhazen_fuzz::query(b, (opt_byte & 0x80) != 0);
     const Query q = to_query(dq);
 
     const Result e = solve_exact(q, opt);

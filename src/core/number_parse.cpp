@@ -409,7 +409,7 @@ inline bool hex8(const char* p, std::uint64_t& v) noexcept {
 }
 
 // The shape "%a" writes, after "0x": one digit, '.', k = 8..15 digits, then
-// 'p' or 'P' and an exponent of at most 7 characters (found from the end).
+// 'p' or 'P' and an exponent of at most 8 characters (found from the end).
 // The k digits are read as two overlapping groups of eight (hex8): the
 // first eight, and the last eight, of which the last k - 8 are new.  Then
 // M = lead 16^k + fraction < 16^16 and the value is M 2^(E - 4k), exactly

@@ -36,7 +36,8 @@ DD dd_of_u64(std::uint64_t p) {
     return paths::dd_exact_sum(h, diff);
 }
 
-// Reads the canonical text "p" or "p/q" (p > 0, q > 0, both < 2^63); false otherwise.
+// Reads the canonical text "p" or "p/q" (p > 0, q > 0, both < 2^63); false otherwise, and
+// also (conservatively: such axes take the MPFR path) for p or q above 10 * 2^59 + 9 ~ 5.76e18.
 bool small_positive_rational(const std::string& t, std::uint64_t& p, std::uint64_t& q) {
     p = 0;
     q = 1;

@@ -3,7 +3,8 @@
 //
 //   1. make_double_setup: the query reduced in binary64 when S, L and C are
 //      binary64 values and every semi-axis is a binary64 value or a rational
-//      p/q with p, q < 2^63: s = (S - C) 2^-e and l = (L - C) 2^-e exactly as
+//      p/q with p, q <= 10 * 2^59 + 9 (~5.76e18; small_positive_rational):
+//      s = (S - C) 2^-e and l = (L - C) 2^-e exactly as
 //      double-double pairs (two_sum, exact power-of-two scaling, checked), and
 //      d_i = 2^(2e) / A_i^2 enclosed in a double-double interval (interval.hpp).
 //   2. classify_double: the predicates of §2 (validity, shadow, grazing,

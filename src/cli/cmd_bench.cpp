@@ -40,6 +40,15 @@
 
 namespace alhazen::cli {
 
+__attribute__((format(printf, 1, 2))) std::string format(const char* fmt, ...) {
+    char buf[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    const int n = std::vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    return n < 0 ? std::string() : std::string(buf, std::min<std::size_t>(static_cast<std::size_t>(n), sizeof buf - 1));
+}
+
 namespace {
 
 constexpr std::uint64_t max_count = 100000;  // queries per family: bounds the workload's memory
@@ -55,15 +64,6 @@ const char* const bench_text =
 
 const char* const bench_epilog = "Exit status: 0 measured and written; 1 a write error; 2 usage error.\n";
 
-// printf into a std::string.
-__attribute__((format(printf, 1, 2))) std::string format(const char* fmt, ...) {
-    char buf[1024];
-    va_list ap;
-    va_start(ap, fmt);
-    const int n = std::vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    return n < 0 ? std::string() : std::string(buf, std::min<std::size_t>(static_cast<std::size_t>(n), sizeof buf - 1));
-}
 
 using Clock = std::chrono::steady_clock;
 

@@ -33,6 +33,7 @@
 // unwritable temporary directory is exit 1; the temporary files are removed
 // on every exit path that returns.
 #include "cli/bench_e2e.hpp"
+#include "core/resources.hpp"
 
 #include <fcntl.h>
 #include <sys/resource.h>
@@ -50,6 +51,7 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,15 +73,6 @@ const char* const e2e_text =
     "generic hex-float records), fast and certified, JSONL and CSV, 1 and 2 threads,\n"
     "output to files in a temporary directory; prints records/s, CPU ns/record, the\n"
     "in-process kernel's ns/query, decimal vs hex input, peak RSS and issue 9's targets.\n";
-
-__attribute__((format(printf, 1, 2))) std::string format(const char* fmt, ...) {
-    char buf[1024];
-    va_list ap;
-    va_start(ap, fmt);
-    const int n = std::vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    return n < 0 ? std::string() : std::string(buf, std::min<std::size_t>(static_cast<std::size_t>(n), sizeof buf - 1));
-}
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -243,17 +236,11 @@ void read_sample(const std::string& path, std::size_t max, std::vector<Query>& q
             continue;
         }
         header_allowed = false;
-        if (!rec.ok || !is_double_query(rec.query)) continue;
-        const Query& q = rec.query;
-        DoubleQuery d;
-        for (int k = 0; k < 3; ++k) {
-            d.s[k] = q.s[k].as_double();
-            d.l[k] = q.l[k].as_double();
-            d.center[k] = q.center[k].as_double();
-        }
-        d.radius = q.radius.as_double();
-        qs.push_back(q);
-        dq.push_back(d);
+        if (!rec.ok) continue;
+        const std::optional<DoubleQuery> d = to_double_query(rec.query);
+        if (!d) continue;
+        qs.push_back(rec.query);
+        dq.push_back(*d);
     }
 }
 
@@ -270,21 +257,6 @@ double cpu_ns_per(std::size_t n, Fn fn) {
     const double t0 = process_cpu_ns();
     fn();
     return (process_cpu_ns() - t0) / static_cast<double>(n ? n : 1);
-}
-
-// This process's resident size in kB (VmRSS), 0 when unknown.
-long self_rss_kb() {
-    std::ifstream f("/proc/self/status");
-    std::string key;
-    long v = 0;
-    while (f >> key) {
-        if (key == "VmRSS:") {
-            f >> v;
-            return v;
-        }
-        f.ignore(1 << 20, '\n');
-    }
-    return 0;
 }
 
 std::string loadavg() {
@@ -344,7 +316,7 @@ int run_bench_end_to_end(int argc, char** argv) {
     const std::string log = tmp.file("child.log");
     const std::string out_jsonl = tmp.file("out.jsonl"), out_csv = tmp.file("out.csv");
     // The main table.
-    const long parent_rss = self_rss_kb();
+    const long parent_rss = core::self_rss_kb();
     std::vector<Row> rows;
     std::uint64_t records = 0;
     for (const char* path : {"fast", "certified"})

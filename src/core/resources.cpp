@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <exception>
+#include <fstream>
 #include <mutex>
 #include <new>
 #include <string>
@@ -174,6 +175,20 @@ BudgetLimitsForTest::BudgetLimitsForTest(std::size_t memory, std::uint64_t work)
 BudgetLimitsForTest::~BudgetLimitsForTest() {
     acct.memory_limit = old_memory_;
     acct.work_limit = old_work_;
+}
+
+long self_rss_kb() {
+    std::ifstream f("/proc/self/status");
+    std::string key;
+    long v = 0;
+    while (f >> key) {
+        if (key == "VmRSS:") {
+            f >> v;
+            return v;
+        }
+        f.ignore(1 << 20, '\n');
+    }
+    return 0;
 }
 
 }  // namespace alhazen::core

@@ -60,6 +60,9 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+/// Returns this process's resident size in kB (VmRSS of /proc/self/status), 0 when unknown.
+long self_rss_kb();
+
 /// Installs the throwing GMP allocation functions (idempotent, thread-safe).
 /// Guaranteed installed before any exact computation of the library.
 void install_allocators() noexcept;

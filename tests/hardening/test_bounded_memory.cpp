@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "core/number_text.hpp"
+#include "core/resources.hpp"
 #include "datasets/families.hpp"
 #include "hardening/process.hpp"
 
@@ -43,21 +44,6 @@ struct Peak {
     long rss_kb = 0;
     std::uint64_t lines = 0;
 };
-
-// This process's resident size in kB (VmRSS).
-long self_rss_kb() {
-    std::ifstream f("/proc/self/status");
-    std::string key;
-    long v = 0;
-    while (f >> key) {
-        if (key == "VmRSS:") {
-            f >> v;
-            return v;
-        }
-        f.ignore(1 << 20, '\n');
-    }
-    return 0;
-}
 
 std::string record_block() {
     std::string s;
@@ -132,7 +118,7 @@ Peak run_stream(const std::vector<std::string>& args, std::uint64_t records, con
 void check_bounded(const std::vector<std::string>& args, std::uint64_t n) {
     const std::string block = record_block();
     ::signal(SIGPIPE, SIG_IGN);  // a child that died must fail the test, not kill it
-    const long self = self_rss_kb();
+    const long self = alhazen::core::self_rss_kb();
     const Peak small = run_stream(args, n, block);
     const Peak big = run_stream(args, 10 * n, block);
     BOOST_TEST_REQUIRE(small.ok);

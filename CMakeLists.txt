@@ -38,6 +38,19 @@ if(NOT ALHAZEN_HAVE_XXHASH)
   message(FATAL_ERROR "xxhash.h not found: install libxxhash-dev (scripts/install-deps.sh)")
 endif()
 
+# Dragonbox (header only, Debian libdragonbox-dev): the shortest decimal
+# digits of a binary64 value (src/core/number_text.cpp, write_shortest_decimal).
+# Its headers live in a versioned directory; only number_text.cpp sees it.
+find_package(dragonbox CONFIG QUIET)
+if(TARGET dragonbox::dragonbox)
+  get_target_property(ALHAZEN_DRAGONBOX_INCLUDE dragonbox::dragonbox INTERFACE_INCLUDE_DIRECTORIES)
+else()
+  find_path(ALHAZEN_DRAGONBOX_INCLUDE dragonbox/dragonbox.h PATH_SUFFIXES dragonbox-1.1.3)
+endif()
+if(NOT ALHAZEN_DRAGONBOX_INCLUDE OR NOT EXISTS "${ALHAZEN_DRAGONBOX_INCLUDE}/dragonbox/dragonbox.h")
+  message(FATAL_ERROR "dragonbox/dragonbox.h not found: install libdragonbox-dev (scripts/install-deps.sh)")
+endif()
+
 # --- Common compile options ---------------------------------------------------
 # The floating-point flags the error bounds rely on are stated and checked in
 # cmake/fp_model.cmake (docs/numeric.md); alhazen_options carries them and the
@@ -99,6 +112,7 @@ target_sources(alhazen_core PRIVATE $<TARGET_OBJECTS:alhazen_core_cgal>)
 # line names no build-tree path and is the same in any build tree of the same configuration
 # (ccache reuses them: tests/consumer/run.sh's shared build after the CI build).
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/core/numbers.cpp PROPERTIES INCLUDE_DIRECTORIES ${PROJECT_BINARY_DIR}/generated)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/core/number_text.cpp PROPERTIES INCLUDE_DIRECTORIES ${ALHAZEN_DRAGONBOX_INCLUDE})
 target_link_libraries(alhazen_core PUBLIC PkgConfig::GMP PkgConfig::MPFR PRIVATE Threads::Threads)
 target_link_libraries(alhazen_paths PUBLIC alhazen_core)
 # The double kernels call sqrt on hot paths: -fno-math-errno lets it be the

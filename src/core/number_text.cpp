@@ -8,7 +8,27 @@
 // P the exponent of the leading bit, the printed exponent is e4 = 4 floor(P/4),
 // the leading digit floor(v / 2^e4) is in [1, 15], and the remaining bits
 // follow as hex digits, the last one padded on the right (so it is nonzero).
+// Shortest decimal (write_shortest_decimal), the text std::to_chars(p, q, d)
+// writes, produced without it: the digits are Dragonbox's (Debian
+// libdragonbox-dev, header only; Jeon, "Dragonbox: A New Floating-Point
+// Binary-to-Decimal Conversion Algorithm", 2020, with its proof):
+// jkj::dragonbox::to_decimal(d) = D 10^E, D of L digits without trailing
+// zeros, the shortest decimal in d's rounding interval, the nearest to d
+// among those, ties to even D -- the digits libstdc++'s Ryu computes (Ryu
+// has the same specification: shortest, then nearest, ties to even).  The
+// layout is libstdc++'s "plain" rule (floating_to_chars.cc,
+// __floating_to_chars_shortest): fixed when -(L+3) <= E <= 5 (when L = 1:
+// -(L+2) <= E <= 4), else scientific d[.ddd]e<sign><at least 2 digits>;
+// fixed with E < 0 is the digits with the point inserted ("0.00ddd" below
+// 1); fixed with E >= 0 is the exact integer value of d: when D 10^E < 2^53
+// that is D followed by E zeros (D 10^E is then a binary64 value in d's
+// rounding interval, so d itself), otherwise (rare: D 10^E >= 2^53 and
+// E <= 5) std::to_chars writes it.  Zeros are "0" and "-0".  Checked against
+// std::to_chars on random bit patterns and every decade boundary
+// (tests/formats/test_records.cpp, shortest_decimal_matches_to_chars).
 #include "core/number_text.hpp"
+
+#include <dragonbox/dragonbox.h>
 
 #include <charconv>
 #include <cstring>
@@ -28,6 +48,56 @@ constexpr struct HexPairs {
         }
     }
 } hex_pairs{};
+// The two decimal digits of 0..99 ("000102...99").
+constexpr struct DecPairs {
+    char v[200];
+    constexpr DecPairs() : v() {
+        for (int b = 0; b < 100; ++b) {
+            v[2 * b] = static_cast<char>('0' + b / 10);
+            v[2 * b + 1] = static_cast<char>('0' + b % 10);
+        }
+    }
+} dec_pairs{};
+
+// The number of decimal digits of u >= 1: with b the bit length of u
+// (2^(b-1) <= u < 2^b), u has t or t + 1 digits for t = floor(b log10 2),
+// t + 1 exactly when u >= 10^t; floor(1233 b / 4096) = floor(b log10 2) for
+// every b in [1, 64] (1233/4096 - log10 2 = -5.3e-6; checked b by b).
+int decimal_length(std::uint64_t u) noexcept {
+    static constexpr std::uint64_t pow10[20] = {1ull, 10ull, 100ull, 1000ull, 10000ull, 100000ull, 1000000ull,
+                                                10000000ull, 100000000ull, 1000000000ull, 10000000000ull,
+                                                100000000000ull, 1000000000000ull, 10000000000000ull,
+                                                100000000000000ull, 1000000000000000ull, 10000000000000000ull,
+                                                100000000000000000ull, 1000000000000000000ull,
+                                                10000000000000000000ull};
+    const int t = ((64 - __builtin_clzll(u)) * 1233) >> 12;
+    return t + (t < 20 && u >= pow10[t]);
+}
+
+// Writes the n decimal digits of u (n = decimal_length(u)) at p, four then
+// two per step from the right (two digits per table lookup); returns p + n.
+char* write_digits(char* p, std::uint64_t u, int n) noexcept {
+    char* q = p + n;
+    while (u >= 10000) {
+        const unsigned r = static_cast<unsigned>(u % 10000);
+        u /= 10000;
+        q -= 4;
+        std::memcpy(q, dec_pairs.v + 2 * (r / 100), 2);
+        std::memcpy(q + 2, dec_pairs.v + 2 * (r % 100), 2);
+    }
+    if (u >= 100) {
+        q -= 2;
+        std::memcpy(q, dec_pairs.v + 2 * (u % 100), 2);
+        u /= 100;
+    }
+    if (u >= 10) {
+        q -= 2;
+        std::memcpy(q, dec_pairs.v + 2 * u, 2);
+    } else {
+        *--q = static_cast<char>('0' + u);
+    }
+    return p + n;
+}
 
 char* put(char* p, const char* s) noexcept {
     while (*s) *p++ = *s++;
@@ -105,7 +175,60 @@ std::string hex_double(double d) {
 char* write_shortest_decimal(char* p, double d) noexcept {
     const std::uint64_t bits = bits_of(d);
     if (((bits >> 52) & 0x7FF) == 0x7FF) return write_nonfinite(p, bits);
-    return std::to_chars(p, p + max_double_text, d).ptr;
+    if (bits >> 63) *p++ = '-';
+    if ((bits << 1) == 0) {
+        *p = '0';
+        return p + 1;
+    }
+    const auto v = jkj::dragonbox::to_decimal(d, jkj::dragonbox::policy::sign::ignore);
+    const std::uint64_t D = v.significand;
+    const int E = v.exponent;
+    const int L = decimal_length(D);
+    const bool fixed = L == 1 ? (E >= -3 && E <= 4) : (E >= -(L + 3) && E <= 5);
+    if (!fixed) {
+        // d[.ddd]e<sign>XX: the digits written one place right, the first moved left over the point.
+        char* const e = write_digits(p + 1, D, L);
+        p[0] = p[1];
+        if (L > 1) p[1] = '.';
+        char* q = L > 1 ? e : p + 1;
+        const int x = E + L - 1;
+        *q++ = 'e';
+        *q++ = x < 0 ? '-' : '+';
+        const unsigned a = static_cast<unsigned>(x < 0 ? -x : x);
+        if (a >= 100) {
+            *q++ = static_cast<char>('0' + a / 100);
+            std::memcpy(q, dec_pairs.v + 2 * (a % 100), 2);
+        } else {
+            std::memcpy(q, dec_pairs.v + 2 * a, 2);
+        }
+        return q + 2;
+    }
+    if (E >= 0) {
+        u128 m = D;
+        for (int k = 0; k < E; ++k) m *= 10;  // < 10^17 10^5 < 2^128
+        if (m >= (u128{1} << 53)) {
+            if (bits >> 63) --p;
+            return std::to_chars(p, p + max_double_text, d).ptr;  // the exact integer, past 2^53
+        }
+        char* q = write_digits(p, D, L);
+        std::memset(q, '0', static_cast<std::size_t>(E));
+        return q + E;
+    }
+    if (L <= -E) {
+        // Below one: "0." then -E - L zeros, then the digits.
+        p[0] = '0';
+        p[1] = '.';
+        const int zeros = -E - L;  // <= 3 (fixed needs E >= -(L + 3))
+        for (int k = 0; k < zeros; ++k) p[2 + k] = '0';
+        return write_digits(p + 2 + zeros, D, L);
+    }
+    // The point after the first L + E digits: written one place right, the
+    // integer digits moved left over the point.
+    const int whole = L + E;
+    char* const e = write_digits(p + 1, D, L);
+    std::memmove(p, p + 1, static_cast<std::size_t>(whole));
+    p[whole] = '.';
+    return e;
 }
 
 std::string shortest_decimal(double d) {

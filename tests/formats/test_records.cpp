@@ -10,16 +10,20 @@
 #include <stdlib.h>
 
 #include <cfloat>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "alhazen/alhazen.hpp"
+#include "core/number_text.hpp"
+#include "support/random.hpp"
 #include "datasets/fast_format.hpp"
 #include "formats/record_reader.hpp"
 #include "formats/json_writer.hpp"
@@ -186,6 +190,44 @@ BOOST_AUTO_TEST_CASE(number_text) {
     BOOST_TEST(shortest_decimal(-0.0) == "-0");
     BOOST_TEST(shortest_decimal(1e22) == "1e+22");
     BOOST_TEST(shortest_decimal(0x1p-1074) == "5e-324");
+}
+
+// write_shortest_decimal (Dragonbox digits, libstdc++'s layout) against
+// std::to_chars, an independent implementation (libstdc++'s Ryu): random bit
+// patterns (every exponent, subnormals), random integers and short decimals
+// (the fixed/scientific boundary, E in [0, 5], values past 2^53), each side
+// of every power of ten, and hand-picked values of each layout.
+BOOST_AUTO_TEST_CASE(shortest_decimal_matches_to_chars) {
+    char a[64], b[64];
+    long checked = 0;
+    auto check = [&](double d) {
+        if (!std::isfinite(d)) return;
+        const std::string mine(a, core::write_shortest_decimal(a, d));
+        const std::string ref(b, std::to_chars(b, b + sizeof b, d).ptr);
+        ++checked;
+        if (mine != ref) BOOST_TEST(mine == ref, "d = " << hex_double(d));
+    };
+    for (double d : {0.0, -0.0, 1.0, -1.0, 0.5, 1e5, 1e4, 123456.0, 1234567.0, 1e-4, 1e-5, 1.5e-4, 1.5e-5,
+                     0.001234, 1e21, 1e22, 1e23, 9007199254740992.0, 9007199254740993.0, 123456789012345680.0,
+                     12300000000000001048576.0, 1.7976931348623157e308, 2.2250738585072014e-308, 0x1p-1074,
+                     0x1.fffffffffffffp+1023, 5e-324, 4.9406564584124654e-324, 0.1, 0.2, 0.3, 2.0 / 3.0})
+        check(d), check(-d);
+    std::mt19937_64 rng(alhazen_test::test_seed("shortest_decimal_matches_to_chars", 20261215));
+    const long n = alhazen_test::iterations(400000);
+    for (long i = 0; i < n; ++i) {
+        const std::uint64_t bits = rng();
+        double d;
+        std::memcpy(&d, &bits, sizeof d);
+        check(d);
+        check(static_cast<double>(rng() >> (rng() % 64)));                         // integers of every size
+        check(static_cast<double>(rng() % 100000000) * std::pow(10.0, static_cast<int>(rng() % 30) - 15));
+        check(std::nextafter(std::pow(10.0, static_cast<int>(rng() % 600) - 300), (rng() & 1) ? 0.0 : HUGE_VAL));
+    }
+    for (int e = -325; e <= 308; ++e) {
+        const double t = std::pow(10.0, e);
+        check(t), check(std::nextafter(t, 0.0)), check(std::nextafter(t, HUGE_VAL));
+    }
+    BOOST_TEST(checked > 3 * n);  // random bit patterns include a few non-finite values
 }
 
 BOOST_AUTO_TEST_CASE(json_escaping) {

@@ -78,7 +78,7 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/alhazen_vers
 #              rounding, exact solve, the worker pool     -> GMP, MPFR, Threads
 #   paths    : fast path, filters, certified path, batches -> core
 #   formats  : number text, record reading, JSON/CSV writing, output files -> core
-#   datasets : families, generate, manifest, verify, plots -> paths, formats, core
+#   datasets : families, generate, manifest, verify, plots -> ellipsoid, paths, formats, core
 #   ellipsoid: the reflection point on an ellipsoid, datums         -> paths, core
 # alhazen::alhazen links them all.  CGAL (header-only) reaches one translation
 # unit only: the object library alhazen_core_cgal (src/core/isolation.cpp),
@@ -123,7 +123,7 @@ target_link_libraries(alhazen_paths PUBLIC alhazen_core)
 file(GLOB _alhazen_paths_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/paths/*.cpp)
 set_source_files_properties(${_alhazen_paths_srcs} PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(alhazen_formats PUBLIC alhazen_core)
-target_link_libraries(alhazen_datasets PUBLIC alhazen_paths alhazen_formats alhazen_core)
+target_link_libraries(alhazen_datasets PUBLIC alhazen_ellipsoid alhazen_paths alhazen_formats alhazen_core)
 # ellipsoid: the reflection point on an ellipsoid (docs/ellipsoid.md); the sphere's exact
 # classifier (core) is used for the quartic flags on A = B = C only.
 # The floating-point filter (ell_filter.cpp, ell_krawczyk_dd.cpp) uses the paths' interval

@@ -35,7 +35,7 @@ const char* const generate_text =
     "rounded N, enclosures) come from the certified path.\n";
 
 const char* const generate_epilog =
-    "Record format: docs/datasets.md (schema version 1).\n"
+    "Record format: docs/datasets.md (schema version 1; 2 for the ellipsoid families, JSONL only).\n"
     "Exit status: 0 success; 1 a record failed or a write error; 2 usage error.\n";
 
 // Reads "K/N" with 1 <= K <= N <= 2^32.
@@ -71,8 +71,9 @@ int run_generate(int argc, char** argv) {
     app.number("--count", "N", opt.count, 0, max_count,
                "records PER FAMILY (default 1000, at most 10^12); total = N x families");
     app.custom("--families", "LIST",
-               "comma-separated families or groups (all, generic, gnss, extreme,\n"
-               "near, exact); default all; see --list-families",
+               "comma-separated families or groups (all = the sphere families,\n"
+               "generic, gnss, extreme, near, exact, ellipsoid, wgs84); default all;\n"
+               "see --list-families",
                [&opt](const std::string& v) {
                    std::string err;
                    return datasets::parse_family_list(v, opt.families, err) ? std::string() : err;
@@ -104,7 +105,9 @@ int run_generate(int argc, char** argv) {
     if (list) {
         std::string text;
         char line[512];
-        for (auto f : datasets::all_families()) {
+        std::vector<datasets::Family> every = datasets::all_families();
+        for (auto f : datasets::ellipsoid_families()) every.push_back(f);
+        for (auto f : every) {
             std::snprintf(line, sizeof line, "%-22s %s%s\n", datasets::family_name(f), datasets::family_description(f),
                           datasets::family_is_constructed(f) ? " [exact construction]" : "");
             text += line;

@@ -182,6 +182,9 @@ int run_plot(int argc, char** argv) {
                         break;
                     }
                 if (!found) return app.usage_error("no record with index " + std::to_string(index) + " in '" + dataset + "'");
+                if (rec.ellipsoid)
+                    return app.usage_error("record " + std::to_string(index) + " of '" + dataset +
+                                           "' is an ellipsoid record (schema 2): plot query draws spheres only");
                 dq = rec.query;
                 q = to_query(dq);
             } else {

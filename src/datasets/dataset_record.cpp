@@ -7,7 +7,9 @@
 // error records, -0.0 inputs (written "-0x0p+0", read back as -0.0).
 #include "datasets/dataset_record.hpp"
 
+#include <algorithm>
 #include <cctype>
+#include <cmath>
 
 #include "core/number_text.hpp"
 #include "datasets/json_read.hpp"
@@ -30,25 +32,31 @@ std::vector<std::string> dec3(const std::array<double, 3>& v) {
     return {shortest_decimal(v[0]), shortest_decimal(v[1]), shortest_decimal(v[2])};
 }
 
-formats::JsonObject input_object(const RecordKey& key, const DoubleQuery& q) {
+std::vector<std::string> axes_text(const Point& axes, bool decimal) {
+    std::vector<std::string> t;
+    for (const Number& a : axes)
+        t.push_back(!a.is_double() ? a.exact_text() : decimal ? shortest_decimal(a.as_double()) : hex_double(a.as_double()));
+    return t;
+}
+
+formats::JsonObject input_object(const RecordKey& key, const DoubleQuery& q, const Point* axes) {
     formats::JsonObject o;
-    o.add_uint("schema", static_cast<std::uint64_t>(dataset_schema_version));
+    o.add_uint("schema", static_cast<std::uint64_t>(axes ? ellipsoid_schema_version : dataset_schema_version));
     o.add_uint("index", key.index);
     o.add_string("family", family_name(key.family));
     o.add_uint("family_index", key.family_index);
-    const bool unit = is_unit_sphere(q);
+    const bool origin = q.center[0] == 0.0 && q.center[1] == 0.0 && q.center[2] == 0.0;
+    const bool unit = axes ? origin : is_unit_sphere(q);
     o.add_string_array("s", hex3(q.s));
     o.add_string_array("l", hex3(q.l));
-    if (!unit) {
-        o.add_string_array("center", hex3(q.center));
-        o.add_string("radius", hex_double(q.radius));
-    }
+    if (!unit) o.add_string_array("center", hex3(q.center));
+    if (!unit && !axes) o.add_string("radius", hex_double(q.radius));
+    if (axes) o.add_string_array("axes", axes_text(*axes, false));
     o.add_string_array("s_decimal", dec3(q.s));
     o.add_string_array("l_decimal", dec3(q.l));
-    if (!unit) {
-        o.add_string_array("center_decimal", dec3(q.center));
-        o.add_string("radius_decimal", shortest_decimal(q.radius));
-    }
+    if (!unit) o.add_string_array("center_decimal", dec3(q.center));
+    if (!unit && !axes) o.add_string("radius_decimal", shortest_decimal(q.radius));
+    if (axes) o.add_string_array("axes_decimal", axes_text(*axes, true));
     return o;
 }
 
@@ -118,12 +126,13 @@ struct DomRef {
 
 // The members record_from reads, found in one pass over the object (the
 // first member of each name, as find() gives it).
-enum Key { k_schema, k_index, k_family_index, k_family, k_s, k_l, k_center, k_radius, k_status, k_message, k_flags,
-           k_n, k_enclosure, k_exact, key_count };
+enum Key { k_schema, k_index, k_family_index, k_family, k_s, k_l, k_center, k_radius, k_axes, k_status, k_message,
+           k_flags, k_n, k_enclosure, k_exact, key_count };
 
 int key_of(std::string_view k) noexcept {
     switch (k.size()) {
         case 1: return k[0] == 's' ? k_s : k[0] == 'l' ? k_l : k[0] == 'n' ? k_n : -1;
+        case 4: return k == "axes" ? k_axes : -1;
         case 5: return k == "index" ? k_index : k == "flags" ? k_flags : k == "exact" ? k_exact : -1;
         case 6:
             return k == "schema" ? k_schema : k == "family" ? k_family : k == "center" ? k_center
@@ -190,6 +199,25 @@ bool parse_flags(const std::vector<std::string>& names, Flags& out, std::string&
     return true;
 }
 
+// The semi-axes of a schema-2 record: three exact number texts (hex floats
+// or rationals p/q, read without rounding), each positive.
+template <class R>
+bool read_axes(const R& v, DatasetRecord& out, std::string& error) {
+    if (!v || !v.is_array() || v.size() != 3) return error = "field 'axes' missing or not three number strings", false;
+    double largest = 0;
+    for (std::size_t i = 0; i < 3; ++i) {
+        const R a = v.item(i);
+        if (!a.is_string()) return error = "field 'axes' holds a non-string", false;
+        NumberParse p = parse_number(a.text());
+        if (!p.ok) return error = "field 'axes' item " + std::to_string(i + 1) + " '" + std::string(a.text()) + "': " + p.error, false;
+        out.axes[i] = std::move(p.value);
+        largest = std::max(largest, std::fabs(out.axes[i].as_double()));
+    }
+    out.ellipsoid = true;
+    out.query.radius = largest;
+    return true;
+}
+
 template <class R>
 bool record_from(const R& obj, DatasetRecord& out, std::string& error, bool want_enclosure) {
     if (!obj.is_object()) return error = "not a JSON object", false;
@@ -197,7 +225,8 @@ bool record_from(const R& obj, DatasetRecord& out, std::string& error, bool want
     out = DatasetRecord{};
     std::uint64_t schema = 0;
     if (!json_uint(o, k_schema, "schema", schema, error)) return false;
-    if (schema != static_cast<std::uint64_t>(dataset_schema_version))
+    if (schema != static_cast<std::uint64_t>(dataset_schema_version) &&
+        schema != static_cast<std::uint64_t>(ellipsoid_schema_version))
         return error = "unsupported schema version " + std::to_string(schema), false;
     if (!json_uint(o, k_index, "index", out.key.index, error) || !json_uint(o, k_family_index, "family_index", out.key.family_index, error))
         return false;
@@ -205,7 +234,11 @@ bool record_from(const R& obj, DatasetRecord& out, std::string& error, bool want
     if (!fam || !fam.is_string() || !parse_family(fam.text(), out.key.family))
         return error = "field 'family' missing or unknown", false;
     if (!json_vec(o, k_s, "s", out.query.s, error) || !json_vec(o, k_l, "l", out.query.l, error)) return false;
-    if (o.find(k_center) || o.find(k_radius)) {
+    if (schema == static_cast<std::uint64_t>(ellipsoid_schema_version)) {
+        if (o.find(k_radius)) return error = "field 'radius' in a schema-2 (ellipsoid) record", false;
+        if (o.find(k_center) && !json_vec(o, k_center, "center", out.query.center, error)) return false;
+        if (!read_axes(o.find(k_axes), out, error)) return false;
+    } else if (o.find(k_center) || o.find(k_radius)) {
         if (!json_vec(o, k_center, "center", out.query.center, error)) return false;
         if (!json_double(o.find(k_radius), out.query.radius)) return error = "field 'radius' missing or bad", false;
     }
@@ -266,15 +299,17 @@ bool parse_double_text(std::string_view text, double& out) {
     return true;
 }
 
-void append_record_jsonl(std::string& out, const RecordKey& key, const DoubleQuery& q, const Result& r) {
-    formats::JsonObject o = input_object(key, q);
+void append_record_jsonl(std::string& out, const RecordKey& key, const DoubleQuery& q, const Result& r,
+                         const Point* axes) {
+    formats::JsonObject o = input_object(key, q, axes);
     formats::append_result_fields(o, r, true);
     out += o.str();
     out.push_back('\n');
 }
 
-void append_error_record_jsonl(std::string& out, const RecordKey& key, const DoubleQuery& q, std::string_view message) {
-    formats::JsonObject o = input_object(key, q);
+void append_error_record_jsonl(std::string& out, const RecordKey& key, const DoubleQuery& q, std::string_view message,
+                               const Point* axes) {
+    formats::JsonObject o = input_object(key, q, axes);
     o.add_string("status", "error").add_string("message", message);
     out += o.str();
     out.push_back('\n');

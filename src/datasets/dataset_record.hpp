@@ -14,6 +14,12 @@
 // shortest that read back as the same double).  A record that could not be
 // solved has "status":"error" and "message" instead of the result fields.
 // CSV: the columns of dataset_csv_columns(), empty cells for absent fields.
+// Schema 2 (the ellipsoid families, JSONL only): "schema":2, no "radius", the
+// centre omitted when it is the origin, and after "l" (or "center") the
+// member "axes": the three semi-axes as exact text (a hex float for a
+// binary64 value, else the rational "p/q"), "axes_decimal" after the other
+// decimals (shortest decimals; the rational text again for a non-double).
+// A reader of schema 1 refuses such a record (its schema number).
 #pragma once
 
 #include <array>
@@ -31,6 +37,9 @@ namespace alhazen::datasets {
 /// The dataset schema version written in every record and manifest.
 inline constexpr int dataset_schema_version = 1;
 
+/// The schema version of ellipsoid records (and of a dataset holding any).
+inline constexpr int ellipsoid_schema_version = 2;
+
 /// Where a record sits in a dataset.
 struct RecordKey {
     std::uint64_t index = 0;         ///< global record number in the unsharded dataset
@@ -41,7 +50,9 @@ struct RecordKey {
 /// A dataset record read back.
 struct DatasetRecord {
     RecordKey key;
-    DoubleQuery query;
+    DoubleQuery query;  ///< for an ellipsoid record: radius = the largest semi-axis's nearest double
+    bool ellipsoid = false;  ///< schema 2: the body is the ellipsoid (query.center, axes)
+    Point axes{Number(1.0), Number(1.0), Number(1.0)};
     bool error = false;  ///< "status":"error": the generator failed on this record
     std::string message;
     Classification classification;
@@ -51,11 +62,14 @@ struct DatasetRecord {
     bool exact = false;
 };
 
-/// Appends the JSONL record of `r` (plus '\n') to `out`.
-void append_record_jsonl(std::string& out, const RecordKey& key, const DoubleQuery& q, const Result& r);
+/// Appends the JSONL record of `r` (plus '\n') to `out`; with `axes` the
+/// schema-2 record of the ellipsoid (q.center, *axes).
+void append_record_jsonl(std::string& out, const RecordKey& key, const DoubleQuery& q, const Result& r,
+                         const Point* axes = nullptr);
 
 /// Appends a JSONL error record (plus '\n'): the inputs, "status":"error", "message".
-void append_error_record_jsonl(std::string& out, const RecordKey& key, const DoubleQuery& q, std::string_view message);
+void append_error_record_jsonl(std::string& out, const RecordKey& key, const DoubleQuery& q, std::string_view message,
+                               const Point* axes = nullptr);
 
 /// The CSV columns of a dataset, in order (schema, index, family,
 /// family_index, s_x..radius, s_decimal_x..radius_decimal, then the result

@@ -30,7 +30,9 @@ struct FamilyEntry {
     const char* description;
 };
 
-constexpr FamilyEntry entries[family_count] = {
+constexpr std::size_t entry_count = family_count + ellipsoid_family_count;
+
+constexpr FamilyEntry entries[entry_count] = {
     {Family::generic_near, "generic_near", false, "random S, L at 1.01R..2R from the centre of the unit sphere"},
     {Family::generic_mid, "generic_mid", false, "random S, L at 2R..100R (unit sphere)"},
     {Family::generic_far, "generic_far", false, "random S, L at 100R..1e6R (unit sphere)"},
@@ -59,6 +61,15 @@ constexpr FamilyEntry entries[family_count] = {
     {Family::extreme_offset, "extreme_offset", false, "|C| from 1e6R to 1e12R with S, L within 4R of the sphere"},
     {Family::shadowed, "shadowed", true, "segment [L,S] crosses the ball with margin R/2: must be shadowed"},
     {Family::invalid, "invalid", true, "light inside/on the sphere, receiver inside, R = 0 or R < 0"},
+    {Family::wgs84_leo, "wgs84_leo", false, "WGS84, GPS-altitude light, LEO receivers 400-600 km above the ellipsoid"},
+    {Family::wgs84_aircraft, "wgs84_aircraft", false, "WGS84, GPS-altitude light, aircraft receivers 1-12 km above the ellipsoid"},
+    {Family::wgs84_surface, "wgs84_surface", false, "WGS84, GPS-altitude light, near-surface receivers 2-100 m above the ellipsoid"},
+    {Family::wgs84_grazing, "wgs84_grazing", true,
+     "WGS84, S and L above the tangent plane at a surface point, elevation 0.006-1.7 deg: reflects by construction"},
+    {Family::ellipsoid_tangent, "ellipsoid_tangent", true,
+     "integer ellipsoid, line LS exactly tangent (integer geometry): grazing with N known, or tangent outside [L,S]"},
+    {Family::ellipsoid_offcenter, "ellipsoid_offcenter", false,
+     "triaxial ellipsoid (semi-axes 2^-10..2^10) centred 1e6..1e12 semi-axes away, S, L within 4 semi-axes"},
 };
 
 const FamilyEntry& entry(Family f) { return entries[static_cast<std::size_t>(f)]; }
@@ -191,6 +202,12 @@ Case build(Family f, Rng& rng) {
         }
         case Family::shadowed: return shadowed_case(rng);
         case Family::invalid: return build_invalid(rng);
+        case Family::wgs84_leo:
+        case Family::wgs84_aircraft:
+        case Family::wgs84_surface:
+        case Family::wgs84_grazing:
+        case Family::ellipsoid_tangent:
+        case Family::ellipsoid_offcenter: return build_ellipsoid_case(f, rng);
     }
     return generic(rng, 1.01, 2.0, origin, 1.0, "uniform_directions");
 }
@@ -200,11 +217,22 @@ Case build(Family f, Rng& rng) {
 const std::vector<Family>& all_families() {
     static const std::vector<Family> all = [] {
         std::vector<Family> v;
-        for (const auto& e : entries) v.push_back(e.family);
+        for (std::size_t i = 0; i < family_count; ++i) v.push_back(entries[i].family);
         return v;
     }();
     return all;
 }
+
+const std::vector<Family>& ellipsoid_families() {
+    static const std::vector<Family> all = [] {
+        std::vector<Family> v;
+        for (std::size_t i = family_count; i < entry_count; ++i) v.push_back(entries[i].family);
+        return v;
+    }();
+    return all;
+}
+
+bool is_ellipsoid_family(Family f) noexcept { return static_cast<std::size_t>(f) >= family_count; }
 
 const char* family_name(Family f) noexcept { return entry(f).name; }
 const char* family_description(Family f) noexcept { return entry(f).description; }
@@ -220,7 +248,7 @@ bool parse_family(std::string_view name, Family& out) noexcept {
 }
 
 bool parse_family_list(std::string_view list, std::vector<Family>& out, std::string& error) {
-    std::vector<bool> chosen(family_count, false);
+    std::vector<bool> chosen(entry_count, false);
     bool any = false;
     while (true) {
         std::size_t comma = list.find(',');
@@ -232,9 +260,13 @@ bool parse_family_list(std::string_view list, std::vector<Family>& out, std::str
             bool group = false;
             for (const auto& e : entries) {
                 std::string_view n = e.name;
-                bool hit = item == "all" || (item == "exact" && e.constructed) ||
+                const bool sphere = !is_ellipsoid_family(e.family);
+                // "all", "exact" and "near" are the sphere families' groups (as before the
+                // ellipsoid families existed); "ellipsoid" and "wgs84" the others'.
+                bool hit = (item == "all" && sphere) || (item == "exact" && e.constructed && sphere) ||
+                           (item == "ellipsoid" && !sphere) ||
                            (item == "near" && n.size() > 5 && n.substr(n.size() - 5) == "_near") ||
-                           ((item == "generic" || item == "gnss" || item == "extreme") &&
+                           ((item == "generic" || item == "gnss" || item == "extreme" || item == "wgs84") &&
                             n.substr(0, item.size() + 1) == std::string(item) + "_");
                 if (hit) chosen[static_cast<std::size_t>(e.family)] = group = true;
             }
@@ -255,7 +287,7 @@ bool parse_family_list(std::string_view list, std::vector<Family>& out, std::str
         return false;
     }
     out.clear();
-    for (std::size_t i = 0; i < family_count; ++i)
+    for (std::size_t i = 0; i < entry_count; ++i)
         if (chosen[i]) out.push_back(entries[i].family);
     return true;
 }
@@ -267,6 +299,17 @@ Case make_case_with_intent(Family f, std::uint64_t seed, std::uint64_t index) {
 
 DoubleQuery make_case(Family f, std::uint64_t seed, std::uint64_t index) {
     return make_case_with_intent(f, seed, index).query;
+}
+
+EllipsoidQuery to_ellipsoid_query(const DoubleQuery& q, const Point& axes) {
+    EllipsoidQuery e;
+    for (int i = 0; i < 3; ++i) {
+        e.s[i] = Number(q.s[i]);
+        e.l[i] = Number(q.l[i]);
+        e.center[i] = Number(q.center[i]);
+    }
+    e.axes = axes;
+    return e;
 }
 
 bool is_unit_sphere(const DoubleQuery& q) noexcept {

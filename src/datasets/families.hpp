@@ -24,6 +24,7 @@
 #include <string_view>
 #include <vector>
 
+#include "alhazen/ellipsoid.hpp"
 #include "alhazen/types.hpp"
 
 namespace alhazen::datasets {
@@ -56,13 +57,31 @@ enum class Family : std::uint8_t {
     extreme_offset,      ///< |C| from 1e6 R to 1e12 R, S and L near the sphere
     shadowed,            ///< the segment [L,S] crosses the ball by a wide margin
     invalid,             ///< bad radius, light not outside, receiver inside
+    // The ellipsoid families (family_ellipsoid.cpp; records of schema 2 that carry the
+    // semi-axes): never in all_families(), chosen by name or the group "ellipsoid".
+    wgs84_leo,           ///< WGS84, GPS-altitude light, LEO receivers (400-600 km above E)
+    wgs84_aircraft,      ///< receivers 1-12 km above E
+    wgs84_surface,       ///< receivers 2-100 m above E
+    wgs84_grazing,       ///< S and L above the tangent plane at a point of E, elevation 0.006-1.7 deg
+    ellipsoid_tangent,   ///< rational ellipsoid, line LS exactly tangent (grazing by construction)
+    ellipsoid_offcenter, ///< triaxial ellipsoid centred 1e6-1e12 semi-axes from the origin
 };
 
-/// Number of families.
+/// Number of sphere families (all_families(): the default of generate, schema 1).
 inline constexpr std::size_t family_count = 26;
 
-/// Returns every family, in canonical order.
+/// Number of ellipsoid families (ellipsoid_families(), schema 2).
+inline constexpr std::size_t ellipsoid_family_count = 6;
+
+/// Returns every sphere family, in canonical order (the default of generate;
+/// the group "all").
 const std::vector<Family>& all_families();
+
+/// Returns the ellipsoid families, in canonical order (the group "ellipsoid").
+const std::vector<Family>& ellipsoid_families();
+
+/// Returns true for an ellipsoid family (its cases carry Case::ellipsoid).
+bool is_ellipsoid_family(Family f) noexcept;
 
 /// Returns the family's name as written in records (e.g. "shadow_boundary").
 const char* family_name(Family f) noexcept;
@@ -77,8 +96,9 @@ bool family_is_constructed(Family f) noexcept;
 /// Returns the family named `name` in `out`, or false when no family has it.
 bool parse_family(std::string_view name, Family& out) noexcept;
 
-/// Parses a comma-separated list of family names and group names ("all",
-/// "generic", "gnss", "extreme", "near", "exact" = the constructed families)
+/// Parses a comma-separated list of family names and group names ("all" =
+/// the sphere families, "generic", "gnss", "extreme", "near", "exact" = the
+/// constructed sphere families, "ellipsoid" = the ellipsoid families, "wgs84")
 /// into `out` (canonical order, no duplicates); on failure returns false and
 /// names the unknown entry in `error`.
 bool parse_family_list(std::string_view list, std::vector<Family>& out, std::string& error);
@@ -96,10 +116,15 @@ struct Intent {
 
 /// One generated case: its inputs, the construction's intent, and a short
 /// label of the sub-construction used (e.g. "tangent_between").
+/// For an ellipsoid family, query.radius is unused and the body is the
+/// ellipsoid with centre query.center and semi-axes `axes` (exact Numbers:
+/// WGS84's b is a rational, docs/ellipsoid.md "Datums").
 struct Case {
     DoubleQuery query;
     Intent intent;
     const char* construction = "";
+    bool ellipsoid = false;
+    Point axes{Number(1.0), Number(1.0), Number(1.0)};
 };
 
 /// Returns record `index` of family `f` for `seed`; a pure function of its
@@ -109,6 +134,10 @@ Case make_case_with_intent(Family f, std::uint64_t seed, std::uint64_t index);
 /// Returns the inputs of record `index` of family `f` for `seed`
 /// (make_case_with_intent(f, seed, index).query).
 DoubleQuery make_case(Family f, std::uint64_t seed, std::uint64_t index);
+
+/// Returns the ellipsoid query of an ellipsoid case or record: S, L, the centre
+/// of `q` (its radius unused) and the semi-axes `axes`.
+EllipsoidQuery to_ellipsoid_query(const DoubleQuery& q, const Point& axes);
 
 /// Returns true when `q` is the unit sphere at the origin (records then omit
 /// `center` and `radius`).

@@ -30,11 +30,25 @@ inline Intent make_intent(Status s, std::uint16_t mask, std::initializer_list<Fl
 /// degenerate set.
 void nudge_case(Case& c, Rng& rng, bool light);
 
+/// A tangent frame: T on the sphere of radius n, d orthogonal to T, d != 0
+/// (integer geometry; `unit` when the rotation is a signed permutation, n = 1).
+struct Frame {
+    IVec t{}, d{};
+    std::int64_t n = 1;
+    bool unit = false;
+};
+
+/// A random tangent frame (family_exact.cpp).
+Frame random_frame(Rng& rng);
+
 Case build_shadow_boundary(Rng& rng);
 Case build_parallel(Rng& rng, bool anti);
 Case build_on_sphere(Rng& rng);
 Case build_pole(Rng& rng);
 Case build_repeated_root(Rng& rng);
 Case build_invalid(Rng& rng);
+
+/// The ellipsoid families (family_ellipsoid.cpp).
+Case build_ellipsoid_case(Family f, Rng& rng);
 
 }  // namespace alhazen::datasets::detail

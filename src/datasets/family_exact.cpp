@@ -69,12 +69,7 @@ std::int64_t isqrt_below(i128 v) {
     return r;
 }
 
-// A tangent frame: T on the sphere of radius n, d orthogonal to T, d != 0.
-struct Frame {
-    IVec t{}, d{};
-    std::int64_t n = 1;
-    bool unit = false;
-};
+}  // namespace
 
 Frame random_frame(Rng& rng) {
     Frame f;
@@ -90,6 +85,8 @@ Frame random_frame(Rng& rng) {
     f.n = m.n;
     return f;
 }
+
+namespace {
 
 // Places a configuration relative to a centre and picks the scale; unit
 // configurations stay on the unit sphere at the origin (e = 0, C = 0).

@@ -90,10 +90,20 @@ public:
             std::vector<DoubleQuery> queries(m);
             std::vector<Result> results(m);
             std::vector<std::string> errors(m);
+            std::vector<Point> axes;  // the ellipsoid families' semi-axes (empty for spheres)
             for (std::size_t k = 0; k < m; ++k) {
                 std::uint64_t g = g0 + k;
-                queries[k] = make_case(fams_[static_cast<std::size_t>(g / opt_.count)], opt_.seed, g % opt_.count);
+                const Family fam = fams_[static_cast<std::size_t>(g / opt_.count)];
                 try {
+                    if (is_ellipsoid_family(fam)) {
+                        Case ec = make_case_with_intent(fam, opt_.seed, g % opt_.count);
+                        queries[k] = ec.query;
+                        if (axes.empty()) axes.resize(m);
+                        axes[k] = ec.axes;
+                        results[k] = solve_ellipsoid(to_ellipsoid_query(ec.query, ec.axes), opt_.path, opt_.solve, &t.stats);
+                        continue;
+                    }
+                    queries[k] = make_case(fam, opt_.seed, g % opt_.count);
                     results[k] = solve(to_query(queries[k]), opt_.path, opt_.solve, &t.stats);
                 } catch (...) {
                     errors[k] = std::string("record ") + std::to_string(g) + ": solver failed: " +
@@ -107,13 +117,14 @@ public:
                 std::size_t fi = static_cast<std::size_t>(g / opt_.count);
                 RecordKey key{g, fams_[fi], g % opt_.count};
                 FamilyCounts& fc = t.counts[fi].c;
+                const Point* ax = is_ellipsoid_family(key.family) ? &axes[k] : nullptr;
                 if (!errors[k].empty()) {
                     ++fc.errors;
                     ++t.errors;
                     if (opt_.format == DataFormat::csv)
                         append_error_record_csv(text, key, queries[k], errors[k]);
                     else
-                        append_error_record_jsonl(text, key, queries[k], errors[k]);
+                        append_error_record_jsonl(text, key, queries[k], errors[k], ax);
                     continue;
                 }
                 switch (results[k].classification.status) {
@@ -121,7 +132,9 @@ public:
                     case Status::shadowed: ++fc.shadowed; break;
                     case Status::invalid: ++fc.invalid; break;
                 }
-                if (opt_.format == DataFormat::csv)
+                if (ax)
+                    append_record_jsonl(text, key, queries[k], results[k], ax);  // schema 2 (JSONL only)
+                else if (opt_.format == DataFormat::csv)
                     append_record_csv_fast(text, key, queries[k], results[k]);
                 else
                     append_record_jsonl_fast(text, key, queries[k], results[k]);
@@ -156,6 +169,11 @@ GenerateSummary generate(const GenerateOptions& opt_in, std::FILE* out, const Pr
     if (opt.count > (UINT64_MAX / 64)) throw std::invalid_argument("count too large");
     if (opt.path == Path::fast) throw std::invalid_argument("datasets hold certified answers: path must be certified or exact");
     if (opt.batch_records == 0) opt.batch_records = 8192;
+    if (opt.format == DataFormat::csv)
+        for (Family f : opt.families)
+            if (is_ellipsoid_family(f))
+                throw std::invalid_argument(std::string("family ") + family_name(f) +
+                                            ": the ellipsoid families are written in JSONL only (schema 2)");
 
     GenerateSummary s;
     auto start = Clock::now();

@@ -78,9 +78,10 @@ bool parse_manifest(std::string_view text, ManifestInfo& out, std::string& error
                    false;
     }
     if (!uint_field(m.find("schema"), out.schema)) return error = "field 'schema' missing or not an integer", false;
-    if (out.schema != static_cast<std::uint64_t>(dataset_schema_version))
-        return error = "unsupported schema version " + std::to_string(out.schema) + " (this version reads schema " +
-                       std::to_string(dataset_schema_version) + ")",
+    if (out.schema != static_cast<std::uint64_t>(dataset_schema_version) &&
+        out.schema != static_cast<std::uint64_t>(ellipsoid_schema_version))
+        return error = "unsupported schema version " + std::to_string(out.schema) + " (this version reads schemas " +
+                       std::to_string(dataset_schema_version) + " and " + std::to_string(ellipsoid_schema_version) + ")",
                false;
     const JsonValue* fmt = m.find("format");
     if (!fmt || !fmt->is_string() || (fmt->text != "jsonl" && fmt->text != "csv"))
@@ -233,7 +234,10 @@ std::string manifest_json(const GenerateOptions& opt, const GenerateSummary& s, 
     auto u = [](std::uint64_t v) { return std::to_string(v); };
     std::string j = "{\n";
     j += "  \"manifest_version\": " + std::to_string(manifest_version) + ",\n";
-    j += "  \"schema\": " + std::to_string(dataset_schema_version) + ",\n";
+    // Schema 2 when any record is an ellipsoid record (docs/datasets.md, "Record format").
+    bool ellipsoids = false;
+    for (Family f : opt.families) ellipsoids = ellipsoids || is_ellipsoid_family(f);
+    j += "  \"schema\": " + std::to_string(ellipsoids ? ellipsoid_schema_version : dataset_schema_version) + ",\n";
     j += "  \"tool\": \"alhazen\",\n";
     j += "  \"tool_version\": " + json_quote(version()) + ",\n";
     j += "  \"output_format_version\": " + std::to_string(formats::output_format_version) + ",\n";

@@ -450,7 +450,8 @@ std::string answer_text(Answer::Kind kind, const std::array<double, 3>& n) {
     return s;
 }
 
-std::string program_input_line(const DoubleQuery& q, bool hex) {
+std::string program_input_line(const DatasetRecord& rec, bool hex) {
+    const DoubleQuery& q = rec.query;
     std::string s;
     char buf[40];
     auto put = [&](double v) {
@@ -461,7 +462,18 @@ std::string program_input_line(const DoubleQuery& q, bool hex) {
     for (double v : q.s) put(v);
     for (double v : q.l) put(v);
     for (double v : q.center) put(v);
-    put(q.radius);
+    if (!rec.ellipsoid) {
+        put(q.radius);
+        return s;
+    }
+    for (const Number& a : rec.axes) {
+        if (a.is_double()) {
+            put(a.as_double());
+        } else {
+            s.push_back(' ');
+            s += a.exact_text();
+        }
+    }
     return s;
 }
 

@@ -181,18 +181,23 @@ enum class Builtin { fast, seed, exact, certified };
 /// Parses "fast", "seed", "exact", "certified".
 bool parse_builtin(const std::string& name, Builtin& out);
 
-/// Returns the built-in implementation's answer for `q` (no text; an
-/// exception gives an "unparsable" answer naming the reason).
-Answer builtin_answer(Builtin impl, const DoubleQuery& q);
+/// Returns the built-in implementation's answer for the record (no text; an
+/// exception gives an "unparsable" answer naming the reason).  An ellipsoid
+/// record is solved by the ellipsoid solver's path; the seed's method has no
+/// answer for one ("unparsable": it solves spheres only).
+Answer builtin_answer(Builtin impl, const DatasetRecord& rec);
 
 /// Fills answers[i] with the built-in implementation's answer for records[i],
 /// on `threads` threads (0 = all cores).
 void builtin_answers(Builtin impl, const std::vector<DatasetRecord>& records, std::vector<Answer>& answers,
                      unsigned threads);
 
-/// Returns the input line a user's program receives for `q`:
-/// "sx sy sz lx ly lz cx cy cz r" (shortest decimals, or hex floats).
-std::string program_input_line(const DoubleQuery& q, bool hex);
+/// Returns the input line a user's program receives for the record:
+/// "sx sy sz lx ly lz cx cy cz r" (shortest decimals, or hex floats); for an
+/// ellipsoid record "sx sy sz lx ly lz cx cy cz a b c" (the fields of
+/// `alhazen solve --ellipsoid`'s 12-field records), a semi-axis that is not a
+/// binary64 value written as its exact rational "p/q" in both forms.
+std::string program_input_line(const DatasetRecord& rec, bool hex);
 
 /// Formats an answer as a text results line body ("STATUS NX NY NZ").
 std::string answer_text(Answer::Kind kind, const std::array<double, 3>& n);

@@ -51,7 +51,7 @@ SessionEnd open_answers(const VerifySession& s, AnswerSource& a) {
             while (chunk.size() < (std::size_t{1} << 16) && a.reader1->next(rec, line, ok, err)) {
                 if (!ok) break;  // pass 2 reports the line
                 if (rec.error) continue;
-                chunk += program_input_line(rec.query, hex);
+                chunk += program_input_line(rec, hex);
                 chunk += '\n';
                 ++a.input_lines;
             }
@@ -131,7 +131,7 @@ SessionEnd verify_records(const VerifySession& s, AnswerSource& a, Verifier& ver
         auto process = [&] {
             parallel::parallel_for(b.n, parallel::resolve_threads(threads, b.n), [&](std::size_t k, unsigned) {
                 b.parsed[k] = reader.parse(b.lines[k], b.line_no[k], b.recs[k], b.errors[k], false);
-                if (builtin && b.parsed[k] && !b.recs[k].error) b.answers[k] = builtin_answer(s.builtin, b.recs[k].query);
+                if (builtin && b.parsed[k] && !b.recs[k].error) b.answers[k] = builtin_answer(s.builtin, b.recs[k]);
             });
             for (std::size_t k = 0; k < b.n; ++k) {
                 if (!b.parsed[k]) return end = input_error(b.errors[k]), ended = true, void();

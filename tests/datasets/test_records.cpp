@@ -170,7 +170,7 @@ BOOST_AUTO_TEST_CASE(jsonl_and_csv_round_trip) {
 BOOST_AUTO_TEST_CASE(record_reader_rejects_bad_records) {
     DatasetRecord rec;
     std::string err;
-    BOOST_TEST(!parse_record_jsonl("{\"schema\":2}", rec, err));
+    BOOST_TEST(!parse_record_jsonl("{\"schema\":3}", rec, err));  // 2 is the ellipsoid records' schema
     BOOST_TEST(err.find("schema") != std::string::npos);
     BOOST_TEST(!parse_record_jsonl("{\"schema\":1,\"index\":0,\"family\":\"nope\",\"family_index\":0}", rec, err));
     BOOST_TEST(err.find("family") != std::string::npos);

@@ -158,8 +158,16 @@ void declare_options(App& app, VerifyArgs& a) {
                "FAIL when a coordinate is more than U ulps off (default: no limit)");
     app.custom("--max-norm-ulps", "X", "FAIL when |N_answer - N| / R exceeds X units of 2^-53 (default: no limit)",
                real_option("--max-norm-ulps", a.vopt.max_norm_ulps));
-    app.custom("--max-error", "E", "FAIL when |N_answer - N| exceeds E, in the input's units (default: no limit)",
+    app.custom("--max-error", "E", "FAIL when |N_answer - N| exceeds E, in the input's units (default: no limit;\n"
+               "decided exactly)",
                real_option("--max-error", a.vopt.max_error));
+    app.custom("--max-error-m", "X", "the same threshold in metres (the GNSS and WGS84 families' unit): FAIL\n"
+               "when |N_answer - N| > X m, decided exactly; the report's max_error is then\n"
+               "labelled metres (an upper bound rounded up)",
+               [&a, f = real_option("--max-error-m", a.vopt.max_error)](const std::string& v) {
+                   a.vopt.max_error_in_metres = true;
+                   return f(v);
+               });
     app.number("--max-misclassified", "M", a.vopt.max_misclassified, 0, std::numeric_limits<std::uint64_t>::max() - 1,
                "FAIL when more than M answers are misclassified (default: no limit)");
     app.flag("--allow-missing", a.vopt.allow_missing, "records without an answer are no reason for FAIL");
@@ -171,6 +179,8 @@ void declare_options(App& app, VerifyArgs& a) {
     app.text("--check-manifest", "FILE", a.manifest, "check a data file against its manifest (see above)");
     app.set_epilog(verify_epilog);
     app.check([&app, &a] {
+        if (app.given("--max-error") && app.given("--max-error-m"))
+            return std::string("give only one of --max-error and --max-error-m (the same threshold)");
         const datasets::VerifySession& s = a.s;
         const int sources = app.given("--results") + app.given("--run") + app.given("--implementation");
         if (!a.manifest.empty()) {

@@ -21,6 +21,7 @@
 #include <cfloat>
 #include <cstring>
 
+#include "datasets/distance.hpp"
 #include "datasets/verify_io.hpp"
 #include "formats/json_writer.hpp"
 
@@ -207,6 +208,7 @@ void Verifier::add(const DatasetRecord& rec, std::string_view record_json, const
     for (int i = 0; i < 3; ++i) u = std::max(u, ulp_distance(a.n[i], rec.n[i]));
     double err = 0;
     const double nu = norm_ulps(a.n, rec.n, rec.query.radius, err);
+    if (err != 0) err = distance_upper(a.n, rec.n);  // >= |a - n| (err is 0 only when a == n)
     fr.ulps.add(u);
     fr.norm.add(std::isinf(nu) ? UINT64_MAX
                 : nu >= 0x1p64 ? UINT64_MAX - 1
@@ -215,7 +217,7 @@ void Verifier::add(const DatasetRecord& rec, std::string_view record_json, const
     fr.max_error = std::max(fr.max_error, err);
     if (u > opt_.max_ulps) ++fr.over_ulps;
     if (nu > opt_.max_norm_ulps) ++fr.over_norm_ulps;
-    if (err > opt_.max_error) ++fr.over_error;
+    if (err > opt_.max_error && distance_exceeds(a.n, rec.n, opt_.max_error)) ++fr.over_error;  // exact decision
     // keep_worst would drop a case not above the last kept one: not made at all then.
     if ((u > 0 || nu > 0) && opt_.worst > 0 && (fr.worst.size() < opt_.worst || u > fr.worst.back().ulps))
         keep_worst(fr.worst, make_case(u, nu, err), opt_.worst);
@@ -281,8 +283,9 @@ std::vector<std::string> Verifier::failure_reasons() const {
         r.push_back(plural(over_n, "answer is", "answers are") + " more than --max-norm-ulps " +
                     formats::shortest_decimal(opt_.max_norm_ulps) + " norm ulps off");
     if (over_e)
-        r.push_back(plural(over_e, "answer is", "answers are") + " farther than --max-error " +
-                    formats::shortest_decimal(opt_.max_error) + " from N");
+        r.push_back(plural(over_e, "answer is", "answers are") + " farther than " +
+                    (opt_.max_error_in_metres ? "--max-error-m " : "--max-error ") +
+                    formats::shortest_decimal(opt_.max_error) + (opt_.max_error_in_metres ? " m" : "") + " from N");
     return r;
 }
 
@@ -330,6 +333,7 @@ std::string Verifier::text_report(const std::string& impl) const {
                   static_cast<unsigned long long>(tot[4]));
     o += buf;
     o += "\nnormwise error |N_answer - N| / R in units of 2^-53 (norm ulps), and |N_answer - N| in input units\n";
+    if (opt_.max_error_in_metres) o += "(max_error: metres, an upper bound rounded up; --max-error-m decided exactly)\n";
     std::snprintf(buf, sizeof buf, "%-22s %9s %9s %9s %11s %8s %11s %8s\n", "family", "reflects", "median", "p99",
                   "max_norm", ">limit", "max_error", ">limit");
     o += buf;

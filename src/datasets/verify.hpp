@@ -18,10 +18,13 @@
 //    units of 2^-53 ("norm ulps"; it does not explode for coordinates near
 //    zero as the per-coordinate ulp error does) and the absolute error
 //    |N_answer - N| in the input's units, both against the dataset's
-//    correctly rounded N (so a correctly rounded answer scores 0), computed
-//    in long double and rounded to double (a finite answer never gets an
-//    infinite error: it is capped at DBL_MAX; a NaN or infinite coordinate
-//    gives +inf); the histogram of norm ulps counts ceil(norm ulps);
+//    correctly rounded N (so a correctly rounded answer scores 0); norm ulps
+//    computed in long double and rounded to double (a finite answer never
+//    gets an infinite error: it is capped at DBL_MAX; a NaN or infinite
+//    coordinate gives +inf), the absolute error as a rigorous upper bound
+//    rounded up (distance.hpp), with the max_error verdict decided exactly
+//    (|a - n| > max_error in rationals); the histogram of norm ulps counts
+//    ceil(norm ulps);
 //  - the worst cases: the `worst` records with the largest errors, and the
 //    first `worst` misclassified ones, kept as reproducible records.
 // Verdict (failure_reasons(); PASS when there is none): FAIL when a record
@@ -77,6 +80,7 @@ struct VerifyOptions {
     std::uint64_t max_ulps = std::numeric_limits<std::uint64_t>::max();            ///< no limit by default
     double max_norm_ulps = std::numeric_limits<double>::infinity();                ///< no limit by default
     double max_error = std::numeric_limits<double>::infinity();                    ///< no limit by default
+    bool max_error_in_metres = false;  ///< the threshold was given as --max-error-m (names it so in reasons)
     std::uint64_t max_misclassified = std::numeric_limits<std::uint64_t>::max();   ///< no limit by default
     bool allow_missing = false;  ///< missing answers are no reason for FAIL
     std::size_t worst = 10;
@@ -123,7 +127,7 @@ struct FamilyReport {
     UlpHistogram ulps;
     UlpHistogram norm;         ///< ceil(norm ulps)
     double max_norm_ulps = 0;  ///< exact maximum (not rounded up)
-    double max_error = 0;      ///< largest |N_answer - N|, input units
+    double max_error = 0;      ///< largest upper bound of |N_answer - N| (distance.hpp), input units
     std::vector<WorstCase> worst;          ///< largest errors, descending
     std::vector<WorstCase> misclassified_cases;
 };

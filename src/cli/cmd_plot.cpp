@@ -16,6 +16,7 @@
 
 #include "cli/app.hpp"
 #include "cli/command.hpp"
+#include "cli/ellipsoid_cli.hpp"
 #include "datasets/plot.hpp"
 #include "datasets/verify_io.hpp"
 
@@ -24,7 +25,7 @@ namespace alhazen::cli {
 namespace {
 
 const char* const plot_text =
-    "Usage: alhazen plot query (--S x,y,z --L x,y,z [--center x,y,z] [--radius r] |\n"
+    "Usage: alhazen plot query (--S x,y,z --L x,y,z [--center x,y,z] [--radius r | --ellipsoid A,B,C] |\n"
     "                           --dataset FILE --index G) [--output FILE.svg] [--size WxH]\n"
     "       alhazen plot map --L x,y,z [--center x,y,z] [--radius r] [--implementation fast|seed]\n"
     "                        [--grid NXxNY] [--cell PX] [--extent HW,HH] [--origin x,y,z --u x,y,z\n"
@@ -33,6 +34,8 @@ const char* const plot_text =
     "query: the cross-section of one query in the plane of C, S and L: the sphere, the\n"
     "       shadow region, the arcs lit from L and seen from S, the tangency points, the\n"
     "       rays L -> N -> S, N and the normal; the title gives the certified status and flags.\n"
+    "       On an ellipsoid (--ellipsoid A,B,C|wgs84|grs80, or an ellipsoid record): the\n"
+    "       section by the plane of incidence (L, S, N), or of C, S, L when there is no N.\n"
     "map:   receivers S on an NX x NY grid over a plane (default: through C, containing L,\n"
     "       covering the sphere and the light); each cell is coloured by the ulp error of\n"
     "       the implementation's N against the certified N, or by status; misclassified\n"
@@ -115,6 +118,12 @@ int run_plot(int argc, char** argv) {
         q.radius = p.value;
         return std::string();
     });
+    Point axes{Number(1.0), Number(1.0), Number(1.0)};
+    app.custom("--ellipsoid", "A,B,C", "query: on the ellipsoid of semi-axes A, B, C (centred at --center), or wgs84, grs80",
+               [&axes, &numbers](const std::string& val) {
+                   std::string e;
+                   return parse_ellipsoid_axes(val, numbers, axes, e) ? std::string() : e;
+               });
     app.text("--dataset", "FILE", dataset, "query: take the query from this dataset (with --index)");
     app.number("--index", "G", index, 0, UINT64_MAX, "query: the record's global \"index\" in --dataset (decimal)");
     app.custom("--size", "WxH", "query: picture size in pixels, 100..10000 each (default 900x700)",
@@ -150,6 +159,8 @@ int run_plot(int argc, char** argv) {
         const bool plane = app.given("--origin") || app.given("--u") || app.given("--v");
         if (plane && !(app.given("--origin") && app.given("--u") && app.given("--v")))
             return std::string("--origin, --u and --v go together");
+        if (app.given("--ellipsoid") && (mode != "query" || app.given("--radius") || !dataset.empty()))
+            return std::string("--ellipsoid is for plot query with --S and --L, without --radius");
         if (mode == "query") {
             if (!dataset.empty() && !app.given("--index")) return std::string("--dataset needs --index");
             if (dataset.empty() && app.given("--index")) return std::string("--index needs --dataset");
@@ -182,13 +193,24 @@ int run_plot(int argc, char** argv) {
                         break;
                     }
                 if (!found) return app.usage_error("no record with index " + std::to_string(index) + " in '" + dataset + "'");
-                if (rec.ellipsoid)
-                    return app.usage_error("record " + std::to_string(index) + " of '" + dataset +
-                                           "' is an ellipsoid record (schema 2): plot query draws spheres only");
+                if (rec.ellipsoid) {
+                    const EllipsoidQuery eq = datasets::to_ellipsoid_query(rec.query, rec.axes);
+                    Result r = solve_ellipsoid(eq, Path::certified);
+                    return write_svg(datasets::plot_ellipsoid_query_svg(rec.query, nearest(rec.axes), r, width, height))
+                               ? exit_ok
+                               : exit_failure;
+                }
                 dq = rec.query;
                 q = to_query(dq);
             } else {
                 dq.s = nearest(q.s), dq.l = nearest(q.l), dq.center = nearest(q.center), dq.radius = q.radius.as_double();
+            }
+            if (app.given("--ellipsoid")) {
+                EllipsoidQuery eq;
+                eq.s = q.s, eq.l = q.l, eq.center = q.center, eq.axes = axes;
+                Result r = solve_ellipsoid(eq, Path::certified);
+                return write_svg(datasets::plot_ellipsoid_query_svg(dq, nearest(axes), r, width, height)) ? exit_ok
+                                                                                                          : exit_failure;
             }
             Result r = solve(q, Path::certified);
             return write_svg(datasets::plot_query_svg(dq, r, width, height)) ? exit_ok : exit_failure;
@@ -208,6 +230,8 @@ int run_plot(int argc, char** argv) {
         return 0;
     } catch (const std::invalid_argument& e) {
         return app.fail(e.what(), exit_usage);
+    } catch (const std::runtime_error& e) {  // the ellipsoid solver's "undecided: ..." (docs/ellipsoid.md §6)
+        return app.fail(e.what(), exit_failure);
     }
 }
 

@@ -150,6 +150,10 @@ std::string derived_json(const EllipsoidQuery& q, const Result& r) {
 
 }  // namespace
 
+bool parse_ellipsoid_axes(const std::string& v, NumberMode mode, Point& axes, std::string& error) {
+    return parse_axes(v, mode, axes, error);
+}
+
 void add_ellipsoid_option(App& app, EllipsoidOption& e, Options& opt, bool with_derived) {
     if (with_derived)
         app.flag("--derived", e.derived, std::string("with --ellipsoid: add \"derived\" (elevation angle, excess delay,\n") +

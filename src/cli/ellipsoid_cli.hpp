@@ -26,6 +26,10 @@ struct EllipsoidOption {
 /// light at infinity (need --ellipsoid).
 void add_ellipsoid_option(App& app, EllipsoidOption& e, Options& opt, bool with_derived);
 
+/// Parses the value of --ellipsoid ("A,B,C" in `mode`, or "wgs84" / "grs80") into `axes`;
+/// false with the reason in `error`.
+bool parse_ellipsoid_axes(const std::string& v, NumberMode mode, Point& axes, std::string& error);
+
 /// Runs solve (classify_only false) or classify on the ellipsoid records of
 /// the input selected by `opt`; returns the exit code.
 int run_ellipsoid(const App& app, const Options& opt, const EllipsoidOption& e, Output& out, bool classify_only);

@@ -29,60 +29,26 @@
 #include <vector>
 
 #include "datasets/plot.hpp"
+#include "datasets/plot_svg.hpp"
 
 namespace alhazen::datasets {
 
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
-
-using V3 = std::array<double, 3>;
-struct P2 {
-    double x, y;
-};
-
-V3 sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double norm(const V3& a) { return std::sqrt(dot(a, a)); }
-
-// Pixel coordinates are bounded by construction (see the file comment);
-// this clamp only keeps a pathological value from printing 300 digits or a
-// "nan": a non-finite value is a bug, reported by plot_query_svg.
-thread_local bool non_finite_seen = false;
-
-std::string num(double v) {
-    if (!std::isfinite(v)) {
-        non_finite_seen = true;
-        v = 0;
-    }
-    v = std::max(-1e7, std::min(1e7, v));
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.2f", v);
-    return buf;
-}
-
-double max_abs(const V3& a) { return std::max({std::fabs(a[0]), std::fabs(a[1]), std::fabs(a[2])}); }
-
-V3 scaled(const V3& a, int e) { return {std::ldexp(a[0], e), std::ldexp(a[1], e), std::ldexp(a[2], e)}; }
-
-bool finite3(const V3& a) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
-
-std::string short_num(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
-
-// Maps plane coordinates to pixels (y up in the plane, down on screen).
-struct View {
-    double scale = 1, ox = 0, oy = 0;
-    P2 px(P2 p) const { return {ox + scale * p.x, oy - scale * p.y}; }
-};
-
-std::string pt(const View& v, P2 p) {
-    P2 q = v.px(p);
-    return num(q.x) + "," + num(q.y);
-}
+using plot_svg::finite3;
+using plot_svg::max_abs;
+using plot_svg::non_finite_seen;
+using plot_svg::num;
+using plot_svg::P2;
+using plot_svg::pi;
+using plot_svg::pt;
+using plot_svg::scaled;
+using plot_svg::short_num;
+using plot_svg::View;
+using V3 = plot_svg::V3;
+using plot_svg::dot;
+using plot_svg::norm;
+using plot_svg::sub;
 
 }  // namespace
 
@@ -144,24 +110,11 @@ std::string plot_query_svg(const DoubleQuery& q, const Result& r, int width, int
     // View box: the circle, S, L (and N) with a margin; the legend strip on top.
     double xmin = -std::fabs(R), xmax = std::fabs(R), ymin = -std::fabs(R), ymax = std::fabs(R);
     for (P2 p : {L2, S2}) xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x), ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
-    double span = std::max(xmax - xmin, ymax - ymin);
-    if (!(span > 0)) span = 1;  // every point at C and R = 0
-    xmin -= 0.12 * span, xmax += 0.12 * span, ymin -= 0.12 * span, ymax += 0.12 * span;
-    const double top = 70;
-    View v;
-    v.scale = std::min(width / (xmax - xmin), (height - top) / (ymax - ymin));
-    v.ox = (width - v.scale * (xmax + xmin)) / 2;
-    v.oy = top + ((height - top) + v.scale * (ymax + ymin)) / 2;
+    double span = 0;  // every point at C and R = 0: span 1
+    const View v = plot_svg::fit_view(xmin, xmax, ymin, ymax, width, height, span);
     const double far = 4 * span;  // beyond the view
 
-    std::string o;
-    o += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    o += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(width) + "\" height=\"" +
-         std::to_string(height) + "\" viewBox=\"0 0 " + std::to_string(width) + " " + std::to_string(height) + "\">\n";
-    o += "<defs><marker id=\"arrow\" viewBox=\"0 0 10 10\" refX=\"9\" refY=\"5\" markerWidth=\"7\" markerHeight=\"7\" "
-         "orient=\"auto-start-reverse\"><path d=\"M0,0 L10,5 L0,10 z\" fill=\"#c0392b\"/></marker></defs>\n";
-    o += "<rect x=\"0\" y=\"0\" width=\"" + std::to_string(width) + "\" height=\"" + std::to_string(height) +
-         "\" fill=\"#ffffff\"/>\n";
+    std::string o = plot_svg::svg_open(width, height);
     const bool sphere_ok = R > 0;
     const bool light_out = sphere_ok && d > R;
     double a = light_out ? std::acos(R / d) : 0;
@@ -231,14 +184,7 @@ std::string plot_query_svg(const DoubleQuery& q, const Result& r, int width, int
     } else if (r.classification.status == Status::shadowed) {
         seg("segment-LS", L2, S2, "stroke=\"#c0392b\" stroke-width=\"2\" stroke-dasharray=\"8,5\"");
     }
-    for (auto [p, label, colour] : {std::tuple<P2, const char*, const char*>{L2, "L", "#d68910"},
-                                    std::tuple<P2, const char*, const char*>{S2, "S", "#1e8449"}}) {
-        P2 s = v.px(p);
-        o += std::string("<circle id=\"") + label + "\" cx=\"" + num(s.x) + "\" cy=\"" + num(s.y) + "\" r=\"7\" fill=\"" +
-             colour + "\"/>\n";
-        o += "<text x=\"" + num(s.x + 10) + "\" y=\"" + num(s.y - 10) + "\" font-family=\"sans-serif\" font-size=\"16\" font-weight=\"bold\">" +
-             label + "</text>\n";
-    }
+    plot_svg::append_endpoints(o, v, L2, S2);
     // Title and legend.
     std::string flags;
     for (const auto& f : flag_names(r.classification.flags)) flags += (flags.empty() ? "" : ", ") + f;

@@ -35,6 +35,14 @@ namespace alhazen::datasets {
 /// finite double (e.g. beyond the double range).
 std::string plot_query_svg(const DoubleQuery& q, const Result& r, int width = 900, int height = 700);
 
+/// The same picture on the ellipsoid with centre q.center and semi-axes `axes` (nearest
+/// doubles; q.radius unused): the section of the ellipsoid by the plane of incidence (L, S, N:
+/// it contains the normal at N) when N exists, else by the plane of C, S, L, drawn as an
+/// <ellipse id="section">, with S, L, N, the rays and the normal at N (plot_ellipsoid.cpp derives
+/// the section).  Throws std::invalid_argument naming the field for a non-finite input.
+std::string plot_ellipsoid_query_svg(const DoubleQuery& q, const std::array<double, 3>& axes, const Result& r,
+                                     int width = 900, int height = 700);
+
 /// What a status map shows.
 struct MapOptions {
     DoubleQuery base;                    ///< light L, centre and radius (base.s is ignored)

@@ -418,6 +418,12 @@ std::vector<datasets::Family> families_of(const std::string& list) {
 py::dict generate_arrays(const std::string& families, std::uint64_t count, std::uint64_t seed, std::uint64_t shard_k,
                          std::uint64_t shard_n, const std::string& path, int bits, unsigned threads) {
     const std::vector<datasets::Family> fams = families_of(families);
+    // The arrays describe spheres (center, radius): an ellipsoid family's records (schema 2,
+    // docs/datasets.md) are written by generate_file / `alhazen generate` only.
+    for (datasets::Family f : fams)
+        if (datasets::is_ellipsoid_family(f))
+            throw std::invalid_argument(std::string("families: ") + datasets::family_name(f) +
+                                        " is an ellipsoid family: use generate_file (JSONL, schema 2)");
     if (count == 0) throw std::invalid_argument("count must be at least 1");
     if (shard_n == 0 || shard_k == 0 || shard_k > shard_n)
         throw std::invalid_argument("shard must be (k, n) with 1 <= k <= n");

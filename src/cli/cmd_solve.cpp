@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cli/command.hpp"
+#include "cli/derived_fields.hpp"
 #include "cli/ellipsoid_cli.hpp"
 #include "cli/options.hpp"
 #include "cli/pipeline.hpp"
@@ -57,7 +58,7 @@ const char* const solve_epilog =
 // Parses, solves and formats one chunk (cli/pipeline.hpp).
 class SolveBody : public ChunkBody {
 public:
-    SolveBody(const Options& opt, unsigned threads) : opt_(opt), scratch_(threads) {}
+    SolveBody(const Options& opt, unsigned threads, bool derived) : opt_(opt), derived_(derived), scratch_(threads) {}
 
     void process(Chunk& c, unsigned worker) override {
         Scratch& s = scratch_[worker];
@@ -106,10 +107,13 @@ public:
                     formats::append_error_csv_row(c.out, r.line, r.error, formats::result_csv_columns().size());
                 else
                     formats::append_error_json(c.out, r.line, r.error);
+                if (csv && derived_) append_derived_csv_cells(c.out, EllipsoidQuery{}, nullptr);
             } else if (csv) {
                 formats::append_result_csv_row(c.out, r.line, s.result, with_enclosure);
+                if (derived_) append_derived_csv_cells(c.out, sphere_as_ellipsoid(r.query), &s.result);
             } else {
                 formats::append_result_json(c.out, r.line, s.result, with_enclosure);
+                if (derived_) insert_derived_json(c.out, sphere_as_ellipsoid(r.query), s.result);
             }
             c.out.push_back('\n');
         });
@@ -122,6 +126,7 @@ private:
         CertifiedStats stats;
     };
     const Options& opt_;
+    const bool derived_;  // --derived: the sphere is the ellipsoid R, R, R (cli/derived_fields.hpp)
     std::vector<Scratch> scratch_;
 };
 
@@ -145,10 +150,10 @@ int run_solve(int argc, char** argv) {
     if (ellipsoid.given) return run_ellipsoid(app, opt, ellipsoid, out, false);
     opt.solve.want_enclosure = opt.path != Path::fast;
     const unsigned threads = parallel::resolve_threads(opt.threads, std::size_t(-1));
-    SolveBody body(opt, threads);
-    const std::string head = opt.format == Format::csv
-                                 ? formats::csv_header({"line"}, formats::result_csv_columns()) + "\n"
-                                 : std::string();
+    SolveBody body(opt, threads, ellipsoid.derived);
+    std::vector<std::string> columns = formats::result_csv_columns();
+    if (ellipsoid.derived) columns.insert(columns.end(), derived_csv_columns().begin(), derived_csv_columns().end());
+    const std::string head = opt.format == Format::csv ? formats::csv_header({"line"}, columns) + "\n" : std::string();
     bool any_error = false;
     std::string read_error;
     const bool write_ok = run_pipeline(source, opt.numbers, threads, body, out, head, any_error, read_error);

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "alhazen/ellipsoid.hpp"
+#include "cli/derived_fields.hpp"
 #include "core/parallel.hpp"
 #include "formats/csv_writer.hpp"
 #include "formats/json_writer.hpp"
@@ -123,31 +124,6 @@ ERecord make_record(const std::vector<std::string>& f, std::uint64_t line, const
     return r;
 }
 
-std::string num_text(double v) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    return buf;
-}
-
-// ,"derived":{...} for a reflecting result (docs/ellipsoid.md, "Derived quantities").
-std::string derived_json(const EllipsoidQuery& q, const Result& r) {
-    DerivedQuantities d;
-    try {
-        d = ellipsoid_derived(q, r.n);
-    } catch (const std::exception&) {
-        return ",\"derived\":null";
-    }
-    auto vec = [](const std::array<double, 3>& v) {
-        return "[" + num_text(v[0]) + "," + num_text(v[1]) + "," + num_text(v[2]) + "]";
-    };
-    std::string s = ",\"derived\":{\"elevation_deg\":" + num_text(d.elevation_deg) +
-                    ",\"excess_delay\":" + num_text(d.excess_delay) + ",\"normal\":" + vec(d.normal) +
-                    ",\"reflected\":" + vec(d.reflected);
-    if (d.geodetic)
-        s += ",\"lat_deg\":" + num_text(d.lat_deg) + ",\"lon_deg\":" + num_text(d.lon_deg) + ",\"h\":" + num_text(d.h);
-    return s + "}";
-}
-
 }  // namespace
 
 bool parse_ellipsoid_axes(const std::string& v, NumberMode mode, Point& axes, std::string& error) {
@@ -156,9 +132,10 @@ bool parse_ellipsoid_axes(const std::string& v, NumberMode mode, Point& axes, st
 
 void add_ellipsoid_option(App& app, EllipsoidOption& e, Options& opt, bool with_derived) {
     if (with_derived)
-        app.flag("--derived", e.derived, std::string("with --ellipsoid: add \"derived\" (elevation angle, excess delay,\n") +
-                                              "unit normal, reflected direction, geodetic lat/lon/h) to each\n" +
-                                              "reflecting JSON record (docs/ellipsoid.md)");
+        app.flag("--derived", e.derived, std::string("add the derived quantities (elevation angle, excess delay, unit\n") +
+                                              "normal, reflected direction, lat/lon/h on a body of revolution) to\n" +
+                                              "each reflecting record: JSON \"derived\", or CSV columns after the\n" +
+                                              "result's (docs/ellipsoid.md); sphere or --ellipsoid");
     app.custom("--ellipsoid", "A,B,C", std::string("solve on the ellipsoid of semi-axes A, B, C along x, y, z\n") +
                    "(centred at --center), or a datum: wgs84, grs80 (docs/ellipsoid.md);\n" +
                    "records may then have 12 fields: sx sy sz lx ly lz cx cy cz a b c",
@@ -180,8 +157,6 @@ void add_ellipsoid_option(App& app, EllipsoidOption& e, Options& opt, bool with_
         if (app.given("--L-direction") && app.given("--L")) return std::string("--L and --L-direction exclude each other");
         if (e.l_direction && !app.given("--ellipsoid"))
             return std::string("--L-direction and --L-is-direction need --ellipsoid (a sphere: --ellipsoid R,R,R)");
-        if (e.derived && !app.given("--ellipsoid")) return std::string("--derived needs --ellipsoid (a sphere: --ellipsoid R,R,R)");
-        if (e.derived && opt.format == Format::csv) return std::string("--derived writes JSON only");
         if (!app.given("--ellipsoid")) return std::string();
         if (app.given("--radius")) return std::string("--radius and --ellipsoid exclude each other");
         if (opt.example) return std::string("--example has no ellipsoid records (give FILE or --S/--L)");
@@ -197,8 +172,10 @@ int run_ellipsoid(const App& app, const Options& opt, const EllipsoidOption& e, 
     so.want_enclosure = with_enclosure;
     const std::vector<std::string> cols =
         classify_only ? formats::classification_csv_columns() : formats::result_csv_columns();
+    std::vector<std::string> head = cols;
+    if (e.derived) head.insert(head.end(), derived_csv_columns().begin(), derived_csv_columns().end());
     bool any_error = false;
-    bool write_ok = !csv || out.write(formats::csv_header({"line"}, cols) + "\n");
+    bool write_ok = !csv || out.write(formats::csv_header({"line"}, head) + "\n");
     std::ifstream file;
     std::istream* in = &std::cin;
     if (!opt.single && !opt.file.empty() && opt.file != "-") {
@@ -268,18 +245,16 @@ int run_ellipsoid(const App& app, const Options& opt, const EllipsoidOption& e, 
             if (!r.ok) {
                 any_error = true;
                 text += csv ? formats::error_csv_row(r.line, r.error, cols.size()) : formats::error_json(r.line, r.error);
+                if (csv && e.derived) append_derived_csv_cells(text, r.q, nullptr);
             } else if (classify_only) {
                 text += csv ? formats::classification_csv_row(r.line, r.result.classification)
                             : formats::classification_json(r.line, r.result.classification);
             } else if (csv) {
                 text += formats::result_csv_row(r.line, r.result, with_enclosure);
+                if (e.derived) append_derived_csv_cells(text, r.q, &r.result);
             } else {
                 std::string j = formats::result_json(r.line, r.result, with_enclosure);
-                if (e.derived && r.result.classification.status == Status::reflects && !j.empty() && j.back() == '}') {
-                    j.pop_back();
-                    j += derived_json(r.q, r.result);
-                    j.push_back('}');
-                }
+                if (e.derived) insert_derived_json(j, r.q, r.result);
                 text += j;
             }
             text.push_back('\n');

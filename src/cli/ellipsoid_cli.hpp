@@ -21,7 +21,7 @@ struct EllipsoidOption {
 
 /// Declares --ellipsoid on `app` (after add_record_options: it reads
 /// opt.numbers) and its checks (no --radius, no --example, no --algebraic);
-/// with `with_derived` also --derived (needs --ellipsoid, JSON output);
+/// with `with_derived` also --derived (the sphere solver's too: cli/derived_fields.hpp);
 /// --L-direction x,y,z (instead of --L) and --L-is-direction (records) for a
 /// light at infinity (need --ellipsoid).
 void add_ellipsoid_option(App& app, EllipsoidOption& e, Options& opt, bool with_derived);

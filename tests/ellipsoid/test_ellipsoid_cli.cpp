@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -115,11 +116,75 @@ BOOST_AUTO_TEST_CASE(derived_option) {
     // Geodetic coordinates for a datum: above the North pole, latitude 90.
     r = run("solve --S 0,0,7e6 --L 0,0,3e7 --ellipsoid wgs84 --derived");
     BOOST_TEST(has(r.out, "\"lat_deg\":90,\"lon_deg\":0,\"h\":0}"));
-    // Not for shadowed records; usage errors without --ellipsoid and with CSV.
+    // Not for shadowed records.
     r = run("solve --ellipsoid 3,2,1 --derived", "-5 0.1 0 5 0 0\n");
     BOOST_TEST(!has(r.out, "derived"));
-    BOOST_TEST(run("solve --S 1,2,3 --L 3,4,5 --derived").code == 2);
-    BOOST_TEST(run("solve --S 1,2,3 --L 3,4,5 --ellipsoid 1,1,1 --derived --format csv").code == 2);
+}
+
+// The number after "key": in a JSON text (or NAN when absent).
+double json_number(const std::string& text, const std::string& key) {
+    const auto at = text.find("\"" + key + "\":");
+    return at == std::string::npos ? NAN : std::strtod(text.c_str() + at + key.size() + 3, nullptr);
+}
+
+std::vector<std::string> cells(const std::string& row) {
+    std::vector<std::string> out;
+    std::string cur;
+    bool quoted = false;
+    for (char c : row) {
+        if (c == '"') quoted = !quoted;
+        if (c == ',' && !quoted) {
+            out.push_back(cur);
+            cur.clear();
+        } else {
+            cur.push_back(c);
+        }
+    }
+    out.push_back(cur);
+    return out;
+}
+
+BOOST_AUTO_TEST_CASE(derived_on_the_sphere_solver_and_in_csv) {
+    // Hand-derived on the unit sphere: S = (2,0,0), L = (0,2,0), N = (r, r, 0) with r = sqrt2/2; the
+    // normal is N; L - N = (-r, 2 - r, 0), |L - N|^2 = 5 - 2 sqrt2, u.n = (sqrt2 - 1)/|L - N|;
+    // excess delay 2 |L - N| - |L - S| = 2 sqrt(5 - 2 sqrt2) - 2 sqrt2; latitude 0, longitude 45.
+    const double r2 = std::sqrt(2.0), ln = std::sqrt(5 - 2 * r2);
+    const double elev = std::asin((r2 - 1) / ln) * 180 / M_PI, delay = 2 * ln - 2 * r2;
+    Run r = run("solve --S 2,0,0 --L 0,2,0 --derived");  // the sphere solver, no --ellipsoid
+    BOOST_TEST(r.code == 0, r.err);
+    BOOST_TEST(json_number(r.out, "elevation_deg") == elev, boost::test_tools::tolerance(1e-12));
+    BOOST_TEST(json_number(r.out, "excess_delay") == delay, boost::test_tools::tolerance(1e-12));
+    BOOST_TEST(json_number(r.out, "lon_deg") == 45.0, boost::test_tools::tolerance(1e-12));
+    BOOST_TEST(std::fabs(json_number(r.out, "lat_deg")) < 1e-12);
+    BOOST_TEST(has(r.out, "\"normal\":[0.7071067811865"));
+    // The sphere solver and --ellipsoid R,R,R give the same N and derived fields (enclosure
+    // endpoints may differ: each is a valid enclosure).
+    Run a = run("solve --S 3,1,2 --L -1,4,2.5 --center 0.5,0.25,0 --radius 2 --derived");
+    Run b = run("solve --S 3,1,2 --L -1,4,2.5 --center 0.5,0.25,0 --ellipsoid 2,2,2 --derived");
+    BOOST_TEST(a.code == 0);
+    BOOST_TEST(has(a.out, "\"derived\":{"));
+    auto part = [](const std::string& t, const std::string& from, const std::string& to) {
+        const auto i = t.find(from);
+        return i == std::string::npos ? std::string("(none)") : t.substr(i, t.find(to, i) - i);
+    };
+    BOOST_TEST(part(a.out, "\"n\":", "]") == part(b.out, "\"n\":", "]"));
+    BOOST_TEST(part(a.out, "\"derived\":", "}") == part(b.out, "\"derived\":", "}"));
+    // CSV: the derived columns after the result's, in every row (empty where nothing is derived).
+    for (const char* mode : {"", " --ellipsoid 1,1,1", " --path fast"}) {
+        Run c = run(std::string("solve --derived --format csv") + mode, "2 0 0 0 2 0\n3 0 0 -3 0.5 0\nbad\n");
+        BOOST_TEST(c.code == 1, mode);  // the bad record
+        const auto l = lines(c.out);
+        BOOST_REQUIRE(l.size() == 4u);
+        const auto h = cells(l[0]);
+        BOOST_TEST(h[h.size() - 11] == "elevation_deg");
+        BOOST_TEST(h.back() == "h");
+        for (std::size_t i = 1; i < 4; ++i) BOOST_TEST(cells(l[i]).size() == h.size(), mode << " row " << i);
+        const auto row = cells(l[1]);
+        BOOST_TEST(std::strtod(row[h.size() - 11].c_str(), nullptr) == elev, boost::test_tools::tolerance(1e-12));
+        BOOST_TEST(std::strtod(row[h.size() - 10].c_str(), nullptr) == delay, boost::test_tools::tolerance(1e-12));
+        BOOST_TEST(cells(l[2])[h.size() - 11].empty());  // shadowed
+        BOOST_TEST(cells(l[3])[h.size() - 11].empty());  // error row
+    }
 }
 
 BOOST_AUTO_TEST_CASE(light_direction) {

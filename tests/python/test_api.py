@@ -201,6 +201,9 @@ def test_generate_arguments_rejected():
         alhazen.generate(count=0)
     with pytest.raises(ValueError, match="path"):
         alhazen.generate(count=1, path="fast")
+    # The arrays describe spheres: the ellipsoid families (schema 2) go through generate_file.
+    with pytest.raises(ValueError, match="wgs84_leo is an ellipsoid family: use generate_file"):
+        alhazen.generate("wgs84_leo", count=1)
 
 
 def test_stub_declares_every_public_name():

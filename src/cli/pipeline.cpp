@@ -18,6 +18,9 @@
 #include <poll.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <cerrno>
 #include <condition_variable>
@@ -94,6 +97,28 @@ bool ByteSource::ready() const {
 
 namespace {
 
+// The number of '\n' in [p, p + n), on the reading thread (the pipeline's
+// serial stage), so without a call per line: SSE2 compares sixteen bytes at
+// a time and subtracts the 0xFF of each match from byte counters (at most
+// 255 steps before they are summed by psadbw), elsewhere a byte loop.
+std::uint64_t count_newlines(const char* p, std::size_t n) noexcept {
+    std::uint64_t total = 0;
+    std::size_t i = 0;
+#if defined(__SSE2__) && defined(__x86_64__)
+    const __m128i nl = _mm_set1_epi8('\n'), zero = _mm_setzero_si128();
+    while (i + 16 <= n) {
+        __m128i acc = zero;
+        for (int k = 0; k < 255 && i + 16 <= n; ++k, i += 16)
+            acc = _mm_sub_epi8(acc, _mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + i)), nl));
+        const __m128i sums = _mm_sad_epu8(acc, zero);
+        total += static_cast<std::uint64_t>(_mm_cvtsi128_si64(sums)) +
+                 static_cast<std::uint64_t>(_mm_extract_epi16(sums, 4));
+    }
+#endif
+    for (; i < n; ++i) total += p[i] == '\n';
+    return total;
+}
+
 bool bom_prefix(const std::string& s) {
     static const char bom[3] = {'\xEF', '\xBB', '\xBF'};
     for (std::size_t i = 0; i < s.size() && i < 3; ++i)
@@ -158,11 +183,7 @@ public:
 private:
     bool finish_lines(Chunk& c, bool unterminated) {
         c.first_line = next_line_;
-        std::uint64_t n = unterminated ? 1 : 0;
-        for (const char* p = c.in.data(); (p = static_cast<const char*>(
-                                                std::memchr(p, '\n', c.in.size() - static_cast<std::size_t>(p - c.in.data()))));
-             ++p)
-            ++n;
+        const std::uint64_t n = (unterminated ? 1 : 0) + count_newlines(c.in.data(), c.in.size());
         if (!header_decided_) decide_header(c);
         c.header_line = header_line_;
         next_line_ += n;

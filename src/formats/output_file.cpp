@@ -7,6 +7,13 @@
 // dangling symlink is refused; a temporary name that does not fit the
 // signal-cleanup table (more than max_slots at once, or a path longer than
 // PATH_MAX) is still removed by abort()/the destructor, only not by a signal.
+// Early write-back (Linux): a regular file is fsynced before it is renamed
+// (commit), so a large output would wait at the end for all its pages to
+// reach the disk (0.22 s for a 200 MB solve output here, a third of the
+// run).  Every writeback_bytes handed over, write() asks the kernel to start
+// writing back what is already in the page cache (sync_file_range with
+// SYNC_FILE_RANGE_WRITE: asynchronous, no data or durability change; the
+// final fsync still decides), so the disk works while the program computes.
 #include "formats/output_file.hpp"
 
 #include <fcntl.h>
@@ -108,6 +115,8 @@ mode_t current_umask() {
 }
 
 constexpr std::size_t buffer_size = 1 << 20;
+// Bytes between two early write-back requests (file comment).
+constexpr std::uint64_t writeback_bytes = std::uint64_t{8} << 20;
 
 // Returns a stream on `fd` (just opened or duplicated; -1 when that failed,
 // errno set), or nullptr with `error` naming `path` (fd is then closed).
@@ -158,7 +167,8 @@ int descriptor_named(std::string path) {
 
 OutputFile::OutputFile(OutputFile&& o) noexcept
     : path_(std::move(o.path_)), target_(std::move(o.target_)), tmp_(std::move(o.tmp_)), stream_(o.stream_),
-      buffer_(std::move(o.buffer_)), kind_(o.kind_), errno_(o.errno_), slot_(o.slot_) {
+      buffer_(std::move(o.buffer_)), kind_(o.kind_), errno_(o.errno_), slot_(o.slot_), written_(o.written_),
+      writeback_from_(o.writeback_from_) {
     o.stream_ = nullptr;
     o.kind_ = Kind::closed;
     o.slot_ = -1;
@@ -176,6 +186,8 @@ OutputFile& OutputFile::operator=(OutputFile&& o) noexcept {
         kind_ = o.kind_;
         errno_ = o.errno_;
         slot_ = o.slot_;
+        written_ = o.written_;
+        writeback_from_ = o.writeback_from_;
         o.stream_ = nullptr;
         o.kind_ = Kind::closed;
         o.slot_ = -1;
@@ -210,6 +222,7 @@ bool OutputFile::open(const std::string& path, std::string& error) {
     path_ = path;
     target_.clear();
     errno_ = 0;
+    written_ = writeback_from_ = 0;
     if (path.empty()) {
         error = "empty output file name";
         return false;
@@ -325,6 +338,15 @@ bool OutputFile::write(std::string_view bytes) {
         record_error(errno);
         return false;
     }
+    written_ += bytes.size();
+#ifdef __linux__
+    if (kind_ == Kind::atomic_replace && written_ - writeback_from_ >= writeback_bytes) {
+        // From the last start to the end of the file (nbytes 0); bytes still
+        // in the stream's buffer are covered by the next call or the fsync.
+        (void)::sync_file_range(fileno(stream_), static_cast<off_t>(writeback_from_), 0, SYNC_FILE_RANGE_WRITE);
+        writeback_from_ = (written_ - (written_ < buffer_size ? written_ : buffer_size)) & ~std::uint64_t{4095};
+    }
+#endif
     return true;
 }
 

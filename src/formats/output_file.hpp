@@ -33,6 +33,7 @@
 // replaced (documented limitation).
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -97,6 +98,8 @@ private:
     Kind kind_ = Kind::closed;
     int errno_ = 0;        // first write error
     int slot_ = -1;        // signal-cleanup slot of tmp_
+    std::uint64_t written_ = 0;         // bytes handed to the stream
+    std::uint64_t writeback_from_ = 0;  // where the next early write-back starts (output_file.cpp)
 };
 
 /// An exclusive flock(2) on the directory holding a path's target (symlinks

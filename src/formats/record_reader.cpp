@@ -21,6 +21,9 @@
 // are parsed in the reader's NumberMode (parse_number(text, mode)).
 #include <cstring>
 #include <exception>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <memory>
 #include <istream>
 #include <sstream>
@@ -243,6 +246,58 @@ struct LineState {
     }
 };
 
+namespace {
+
+// One table lookup per byte: 0 a field byte, 1 a blank, 2 a comma, 3 NUL.
+constexpr struct ByteClass {
+    unsigned char v[256];
+    constexpr ByteClass() : v() {
+        v[static_cast<unsigned char>(' ')] = v[static_cast<unsigned char>('\t')] = 1;
+        v[static_cast<unsigned char>('\r')] = 1;
+        v[static_cast<unsigned char>(',')] = 2;
+        v[0] = 3;
+    }
+} byte_class{};
+
+// The first index j >= i with b[j] a blank, comma or NUL (n when none).
+// SSE2 (every x86-64): sixteen bytes compared with the five separators at
+// once, the first match the lowest bit of the byte mask; the last (partial)
+// step reloads the line's final sixteen bytes and drops the mask bits below
+// i, so no byte outside [b, b + n) is read.  Elsewhere one byte at a time.
+inline std::size_t field_end(const char* b, std::size_t i, std::size_t n) noexcept {
+#if defined(__SSE2__)
+    if (n >= 16) {
+        const __m128i sp = _mm_set1_epi8(' '), tab = _mm_set1_epi8('\t'), cr = _mm_set1_epi8('\r'),
+                      comma = _mm_set1_epi8(','), nul = _mm_setzero_si128();
+        auto separators = [&](const char* at) {
+            const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(at));
+            const __m128i m = _mm_or_si128(_mm_or_si128(_mm_cmpeq_epi8(x, sp), _mm_cmpeq_epi8(x, tab)),
+                                           _mm_or_si128(_mm_or_si128(_mm_cmpeq_epi8(x, cr), _mm_cmpeq_epi8(x, comma)),
+                                                        _mm_cmpeq_epi8(x, nul)));
+            return static_cast<unsigned>(_mm_movemask_epi8(m));
+        };
+        for (; i + 16 <= n; i += 16)
+            if (const unsigned bits = separators(b + i)) return i + static_cast<std::size_t>(__builtin_ctz(bits));
+        if (i >= n) return n;
+        const unsigned bits = separators(b + n - 16) >> (i - (n - 16));
+        return bits ? i + static_cast<std::size_t>(__builtin_ctz(bits)) : n;
+    }
+#endif
+    while (i < n && byte_class.v[static_cast<unsigned char>(b[i])] == 0) ++i;
+    return i;
+}
+
+// A line holding a NUL byte: the character-level rules (LineState) decide, rarely.
+bool parse_line_bytewise(std::string_view text, std::uint64_t line, NumberMode mode, bool header_allowed, Record& out,
+                         bool& header) {
+    std::vector<std::string> buffers;
+    LineState st(buffers);
+    for (char c : text) st.feed(c);
+    return st.finish(line, out, mode, header_allowed, header);
+}
+
+}  // namespace
+
 Record record_from_fields(const std::vector<std::string>& fields, std::uint64_t line, NumberMode mode) {
     Record rec;
     std::string_view views[max_fields];
@@ -256,34 +311,21 @@ bool parse_record_line(std::string_view text, std::uint64_t line, NumberMode mod
     header = false;
     const char* const b = text.data();
     const std::size_t n = text.size();
-    if (n && std::memchr(b, '\0', n)) {
-        // A NUL byte: the character-level rules (LineState) decide, rarely.
-        std::vector<std::string> buffers;
-        LineState st(buffers);
-        for (char c : text) st.feed(c);
-        return st.finish(line, out, mode, header_allowed, header);
-    }
     std::size_t i = 0;
     while (i < n && is_blank(b[i])) ++i;
-    if (i == n || b[i] == '#') return false;  // blank or comment line
+    if (i == n) return false;  // a blank line
+    if (b[i] == '#')           // a comment line, unless it holds a NUL byte
+        return std::memchr(b + i, '\0', n - i) && parse_line_bytewise(text, line, mode, header_allowed, out, header);
     // The separator rules of LineState::feed, on views of the line.
     std::string_view f[max_fields];
     std::size_t count = 0;
     bool comma_pending = false;
-    // One table lookup per byte: 0 a field byte, 1 a blank, 2 a comma.
-    static constexpr struct ByteClass {
-        unsigned char v[256];
-        constexpr ByteClass() : v() {
-            v[static_cast<unsigned char>(' ')] = v[static_cast<unsigned char>('\t')] = 1;
-            v[static_cast<unsigned char>('\r')] = 1;
-            v[static_cast<unsigned char>(',')] = 2;
-        }
-    } cls{};
     while (i < n) {
-        const unsigned k = cls.v[static_cast<unsigned char>(b[i])];
-        if (k == 0) {  // a field: to the next blank or comma
-            const std::size_t start = i++;
-            while (i < n && cls.v[static_cast<unsigned char>(b[i])] == 0) ++i;
+        const unsigned k = byte_class.v[static_cast<unsigned char>(b[i])];
+        if (k == 0) {  // a field: to the next blank, comma or NUL
+            const std::size_t start = i;
+            i = field_end(b, i + 1, n);
+            if (i < n && b[i] == '\0') return parse_line_bytewise(text, line, mode, header_allowed, out, header);
             if (++count <= max_fields) {
                 std::size_t len = i - start;
                 if (len > max_number_chars + 1) len = max_number_chars + 1;  // what LineState keeps
@@ -292,6 +334,7 @@ bool parse_record_line(std::string_view text, std::uint64_t line, NumberMode mod
             comma_pending = false;
             continue;
         }
+        if (k == 3) return parse_line_bytewise(text, line, mode, header_allowed, out, header);  // NUL
         if (k == 2) {
             // A comma after a comma (blanks between) or at the line's start
             // delimits an empty field; one after a field does not.

@@ -69,6 +69,9 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#if defined(__SSE2__) && defined(__x86_64__)
+#include <emmintrin.h>
+#endif
 
 #include "alhazen/types.hpp"
 #include "core/number_text.hpp"
@@ -366,7 +369,7 @@ void read_mantissa(const char*& p, const char* end, std::uint64_t& m, long& sig,
 // Reads an optional exponent introduced by `mark` (either case) from p to
 // the end: false (defer) when malformed, when anything follows it, or when
 // |E| > max_exponent (the exact parser's error, or its saturation).
-bool read_exponent_to_end(const char* p, const char* end, char mark, long& e) noexcept {
+inline bool read_exponent_to_end(const char* p, const char* end, char mark, long& e) noexcept {
     e = 0;
     if (p == end) return true;
     if (*p != mark && *p != mark - 'a' + 'A') return false;
@@ -408,9 +411,41 @@ inline bool hex8(const char* p, std::uint64_t& v) noexcept {
     return true;
 }
 
+#if defined(__SSE2__) && defined(__x86_64__)
+// The k (8 <= k <= 15) hex digits at p, sixteen bytes readable there: true
+// and their value in v (the first digit most significant) when all k are
+// [0-9a-fA-F].  SSE2 (every x86-64), the tests of hex8 on sixteen bytes at
+// once: signed byte compares (a byte >= 0x80 is negative, so neither a digit
+// nor a letter) for '0'..'9' and, on the byte | 0x20, 'a'..'f'; the mask of
+// the first k bytes must be full.  A byte's nibble is its low four bits, plus
+// 9 for a letter (<= 15 for every byte, letters 'a'-'f' having low bits 1-6);
+// each 16-bit lane (nibbles n0 low, n1 high) becomes the byte 16 n0 + n1,
+// the eight bytes are packed (digit pair 0 first), byte-swapped to put
+// digit 0 on top, and the 16 - k digits past the field dropped by a shift.
+inline bool hex_digits_sse2(const char* p, long k, std::uint64_t& v) noexcept {
+    const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+    const __m128i l = _mm_or_si128(x, _mm_set1_epi8(0x20));
+    const __m128i digit =
+        _mm_and_si128(_mm_cmpgt_epi8(x, _mm_set1_epi8('0' - 1)), _mm_cmpgt_epi8(_mm_set1_epi8('9' + 1), x));
+    const __m128i alpha =
+        _mm_and_si128(_mm_cmpgt_epi8(l, _mm_set1_epi8('a' - 1)), _mm_cmpgt_epi8(_mm_set1_epi8('f' + 1), l));
+    const unsigned ok = static_cast<unsigned>(_mm_movemask_epi8(_mm_or_si128(digit, alpha)));
+    const unsigned need = (1u << k) - 1;
+    if ((ok & need) != need) return false;
+    const __m128i nib = _mm_add_epi8(_mm_and_si128(x, _mm_set1_epi8(0x0F)), _mm_and_si128(alpha, _mm_set1_epi8(9)));
+    const __m128i pairs =
+        _mm_or_si128(_mm_slli_epi16(_mm_and_si128(nib, _mm_set1_epi16(0x00FF)), 4), _mm_srli_epi16(nib, 8));
+    const std::uint64_t w = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_packus_epi16(pairs, pairs)));
+    v = __builtin_bswap64(w) >> (4 * (16 - k));
+    return true;
+}
+#endif
+
 // The shape "%a" writes, after "0x": one digit, '.', k = 8..15 digits, then
 // 'p' or 'P' and an exponent of at most 8 characters (found from the end).
-// The k digits are read as two overlapping groups of eight (hex8): the
+// The k digits are read at once by hex_digits_sse2 when sixteen bytes of the
+// field follow the point (k = 13, the full binary64 fraction, with any
+// exponent), else as two overlapping groups of eight (hex8): the
 // first eight, and the last eight, of which the last k - 8 are new.  Then
 // M = lead 16^k + fraction < 16^16 and the value is M 2^(E - 4k), exactly
 // what fast_magnitude<true> computes by digits (the same M, the same
@@ -421,14 +456,22 @@ bool hex_a_shape(const char* q, const char* end, std::uint64_t& m, long& e2) noe
     if (lead > 15) return false;
     const char* const d0 = q + 2;
     const char* pp = end - 2;
-    while (pp > d0 && end - pp <= 8 && *pp != 'p' && *pp != 'P') --pp;
-    if (*pp != 'p' && *pp != 'P') return false;
+    while (pp > d0 && end - pp <= 8 && (*pp | 0x20) != 'p') --pp;  // c | 0x20 is 'p' for 'p' and 'P' only
+    if ((*pp | 0x20) != 'p') return false;
     const long k = pp - d0;
     if (k < 8 || k > 15) return false;
-    std::uint64_t first, last;
-    if (!hex8(d0, first) || !hex8(pp - 8, last)) return false;
-    const int tail = static_cast<int>(4 * (k - 8));
-    const std::uint64_t fraction = (first << tail) | (last & ((std::uint64_t(1) << tail) - 1));
+    std::uint64_t fraction;
+#if defined(__SSE2__) && defined(__x86_64__)
+    if (end - d0 >= 16) {
+        if (!hex_digits_sse2(d0, k, fraction)) return false;
+    } else
+#endif
+    {
+        std::uint64_t first, last;
+        if (!hex8(d0, first) || !hex8(pp - 8, last)) return false;
+        const int tail = static_cast<int>(4 * (k - 8));
+        fraction = (first << tail) | (last & ((std::uint64_t(1) << tail) - 1));
+    }
     long e = 0;
     if (!read_exponent_to_end(pp, end, 'p', e)) return false;
     m = (static_cast<std::uint64_t>(lead) << (4 * k)) | fraction;

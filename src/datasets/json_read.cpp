@@ -336,7 +336,9 @@ private:
     // A string without escapes or control characters (else: give up).  Eight
     // bytes at a time while none of them is '"', '\\' or below 0x20 (the
     // has-zero-byte test (v - 0x01..) & ~v & 0x80.. and its has-less-than-0x20
-    // form; exact as an "any byte" test), then byte by byte.
+    // form).  A borrow sets false bits only above a true one, so the lowest set
+    // bit of the word's mask is exactly the first such byte (little-endian):
+    // the scan lands on it; fewer than eight bytes left, byte by byte.
     bool string(std::string_view& out) {
         const std::size_t start = ++pos_;
         constexpr std::uint64_t ones = 0x0101010101010101ULL, highs = 0x8080808080808080ULL;
@@ -344,7 +346,13 @@ private:
             std::uint64_t x;
             std::memcpy(&x, t_.data() + pos_, 8);
             const std::uint64_t q = x ^ (0x22 * ones), b = x ^ (0x5c * ones);
-            if ((((q - ones) & ~q) | ((b - ones) & ~b) | ((x - 0x20 * ones) & ~x)) & highs) break;
+            const std::uint64_t m = (((q - ones) & ~q) | ((b - ones) & ~b) | ((x - 0x20 * ones) & ~x)) & highs;
+            if (m) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+                pos_ += static_cast<std::size_t>(__builtin_ctzll(m) >> 3);
+#endif
+                break;
+            }
             pos_ += 8;
         }
         while (pos_ < t_.size()) {

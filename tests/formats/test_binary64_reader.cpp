@@ -309,3 +309,35 @@ BOOST_AUTO_TEST_CASE(random_dyadics_never_rounded) {
     BOOST_TEST(accepted > 10000);  // both outcomes are exercised
     BOOST_TEST(declined > 10000);
 }
+
+// Every digit position of the "%a" fraction (the 16-byte SSE2 reading and
+// the two-group hex8 reading, by the field's length): a byte that is not a
+// hex digit there makes the reader decline (the exact parser reports it);
+// any hex digit there gives the value glibc's strtod reads (exact for these
+// texts: at most 53 significant bits), in either case.
+BOOST_AUTO_TEST_CASE(hex_fraction_digits_each_position) {
+    const char bad[] = {'g', 'G', '/', ':', '@', '`', '.', '-', 'x', 'p', ' ', '\x7f', '\x80', '\xe6', '\xff'};
+    const char good[] = "0123456789abcdefABCDEF";
+    std::mt19937_64 rng(20261215);
+    for (int i = 0; i < 400; ++i) {
+        double v;
+        const std::uint64_t b = (rng() & 0x800FFFFFFFFFFFFFULL) | (std::uint64_t{1 + rng() % 2046} << 52);
+        std::memcpy(&v, &b, sizeof v);
+        char t[64];
+        std::snprintf(t, sizeof t, "%a", v);
+        const std::string text = t;
+        const std::size_t dot = text.find('.'), p = text.find('p');
+        if (dot == std::string::npos) continue;
+        for (std::size_t k = dot + 1; k < p; ++k) {
+            for (char c : bad) {
+                std::string m = text;
+                m[k] = c;
+                declines(m, NumberMode::exact);
+                declines(m, NumberMode::binary64);
+            }
+            std::string m = text;
+            m[k] = good[rng() % (sizeof good - 1)];
+            accepts_hex(m, std::strtod(m.c_str(), nullptr));
+        }
+    }
+}

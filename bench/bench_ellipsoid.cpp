@@ -115,7 +115,8 @@ int main(int argc, char** argv) {
             if (st.fallback_by_reason[k])
                 std::printf(" %s %llu", to_string(static_cast<FallbackReason>(k)),
                             static_cast<unsigned long long>(st.fallback_by_reason[k]));
-        std::printf("), %llu classifications by GMP\n", static_cast<unsigned long long>(st.classify_fallbacks));
+        std::printf("), %llu continued in MPFR from the filter's point, %llu classifications by GMP\n",
+                    static_cast<unsigned long long>(st.continued), static_cast<unsigned long long>(st.classify_fallbacks));
     }
     return 0;
 }

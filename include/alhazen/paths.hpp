@@ -58,6 +58,10 @@ struct CertifiedStats {
     std::uint64_t solve_fallbacks = 0;     ///< answers that needed the exact path
     std::uint64_t non_double_inputs = 0;   ///< queries with a non-binary64 input (always exact)
     std::uint64_t expansion_classified = 0;  ///< classifications decided by the expansions
+    /// (ellipsoid) answers the filter finished in MPFR from its own double-double point when its
+    /// double-double certificate, rounding or enclosure width declined (docs/ellipsoid.md §9
+    /// step 6); not fallbacks: solve_fallbacks counts only the queries that ran the whole MPFR path.
+    std::uint64_t continued = 0;
     /// solve_fallbacks by the step that failed (index: FallbackReason); they sum to solve_fallbacks.
     std::array<std::uint64_t, fallback_reason_count> fallback_by_reason{};
     void add(const CertifiedStats& o) noexcept {
@@ -66,6 +70,7 @@ struct CertifiedStats {
         solve_fallbacks += o.solve_fallbacks;
         non_double_inputs += o.non_double_inputs;
         expansion_classified += o.expansion_classified;
+        continued += o.continued;
         for (int i = 0; i < fallback_reason_count; ++i) fallback_by_reason[i] += o.fallback_by_reason[i];
     }
     /// Returns the fallbacks of reason r.

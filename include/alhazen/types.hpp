@@ -48,6 +48,12 @@ public:
     /// with q > 1, or the integer "p", in decimal.  Valid for every Number.
     std::string exact_text() const;
 
+    /// True when `o` has the same exact value (compares the canonical forms;
+    /// allocates nothing).
+    bool same_value(const Number& o) const noexcept {
+        return is_double_ == o.is_double_ && (is_double_ ? value_ == o.value_ : rational_ == o.rational_);
+    }
+
     /// Builds a Number from canonical rational text "p/q" (lowest terms,
     /// q > 0) or an integer, plus its nearest double; used by the parser.
     /// Callers normally use parse_number() instead.

@@ -57,31 +57,23 @@ bool evaluate(const LocalFrame& f, const V3d& dl, Eval& e) {
     return std::isfinite(e.res);
 }
 
-// Solves the 4x4 system M z = b by Gaussian elimination with partial pivoting.
-bool solve4(double M[4][5], double z[4]) {
-    for (int c = 0; c < 4; ++c) {
-        int p = c;
-        for (int r = c + 1; r < 4; ++r)
-            if (std::fabs(M[r][c]) > std::fabs(M[p][c])) p = r;
-        if (!(std::fabs(M[p][c]) > 0)) return false;
-        if (p != c)
-            for (int k = 0; k < 5; ++k) std::swap(M[p][k], M[c][k]);
-        const double ip = 1.0 / M[c][c];
-        M[c][c] = ip;  // kept for the back substitution (column c below the pivot is not read again)
-        for (int r = c + 1; r < 4; ++r) {
-            const double q = M[r][c] * ip;
-            for (int k = c + 1; k < 5; ++k) M[r][k] -= q * M[c][k];
-        }
+// The Jacobian of F at (X, mu) = (P + dl, e.mu) and the right-hand side -F of Newton's step:
+// dF/dX = -(I - u u^T)/rl - (I - v v^T)/rs - mu D (symmetric), dF/dmu = -n; last row (n^T, 0).
+void kkt_system(const LocalFrame& f, const V3d& dl, const Eval& e, double J[4][4], double rhs[4]) {
+    const double irl = 1.0 / e.rl, irs = 1.0 / e.rs;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j)
+            J[i][j] = -((i == j) - e.u[i] * e.u[j]) * irl - ((i == j) - e.v[i] * e.v[j]) * irs -
+                      (i == j ? e.mu * f.d[i] : 0.0);
+        J[i][3] = -e.n[i];
+        J[3][i] = e.n[i];
+        rhs[i] = -e.r[i];
     }
-    for (int r = 3; r >= 0; --r) {
-        double t = M[r][4];
-        for (int k = r + 1; k < 4; ++k) t -= M[r][k] * z[k];
-        z[r] = t * M[r][r];
-    }
-    return std::isfinite(z[0]) && std::isfinite(z[1]) && std::isfinite(z[2]) && std::isfinite(z[3]);
+    J[3][3] = 0.0;
+    rhs[3] = -gfun(f, dl) / 2.0;
 }
 
-double vmax(const V3d& a) { return std::fmax(std::fmax(std::fabs(a[0]), std::fabs(a[1])), std::fabs(a[2])); }
+double vmax(const V3d& a) { return max_abs3(a.data()); }
 
 bool newton(const LocalFrame& f, V3d& dl, double& mu, bool& quadratic) {
     if (!project(f, dl)) return false;
@@ -92,25 +84,13 @@ bool newton(const LocalFrame& f, V3d& dl, double& mu, bool& quadratic) {
     bool quad_seen = false;
     V3d X;
     for (int iter = 0; iter < 60; ++iter) {
-        // Jacobian of F at (X, mu): dF/dX = -(I - u u^T)/rl - (I - v v^T)/rs - mu D, dF/dmu = -n;
-        // last row (n^T, 0).  Right-hand side -F.
-        double M[4][5];
-        for (int i = 0; i < 3; ++i) {
-            for (int j = 0; j < 3; ++j)
-                M[i][j] = -((i == j) - e.u[i] * e.u[j]) / e.rl - ((i == j) - e.v[i] * e.v[j]) / e.rs -
-                          (i == j ? e.mu * f.d[i] : 0.0);
-            M[i][3] = -e.n[i];
-            M[i][4] = -e.r[i];
-            M[3][i] = e.n[i];
-        }
-        M[3][3] = 0.0;
-        M[3][4] = -gfun(f, dl) / 2.0;
-        double z[4];
-        if (!solve4(M, z)) return false;
+        double J[4][4], rhs[4], z[4];
+        kkt_system(f, dl, e, J, rhs);
+        if (!solve_linear4(J, rhs, z)) return false;
         for (int i = 0; i < 3; ++i) X[i] = f.P[i] + dl[i];
         const double xs = vmax(X);
         prev_dx = last_dx;
-        last_dx = std::fmax(std::fmax(std::fabs(z[0]), std::fabs(z[1])), std::fabs(z[2])) / xs;
+        last_dx = max_abs3(z) / xs;
         if (last_dx <= 0x1p-36 && (last_dx == 0 || last_dx <= 0x1p20 * prev_dx * prev_dx)) quad_seen = true;
         double step = 1.0;
         bool accepted = false;
@@ -162,46 +142,24 @@ bool newton_quick(const LocalFrame& f, V3d& dl, double& mu, double J[4][4]) noex
     if (!evaluate(f, dl, e)) return false;
     bool converged = false;
     for (int iter = 0; iter < 12; ++iter) {
-        double M[4][5];
-        const double irl = 1.0 / e.rl, irs = 1.0 / e.rs;
-        for (int i = 0; i < 3; ++i) {  // the Jacobian as in newton()
-            for (int j = 0; j < 3; ++j)
-                M[i][j] = -((i == j) - e.u[i] * e.u[j]) * irl - ((i == j) - e.v[i] * e.v[j]) * irs -
-                          (i == j ? e.mu * f.d[i] : 0.0);
-            M[i][3] = -e.n[i];
-            M[i][4] = -e.r[i];
-            M[3][i] = e.n[i];
-        }
-        M[3][3] = 0.0;
-        M[3][4] = -gfun(f, dl) / 2.0;
-        for (int i = 0; i < 4; ++i)
-            for (int j = 0; j < 4; ++j) J[i][j] = M[i][j];
+        double rhs[4], z[4];
+        kkt_system(f, dl, e, J, rhs);
         if (converged) {  // J is the Jacobian at the final iterate
             mu = e.mu;
             return mu > 0 && std::isfinite(mu);
         }
-        double z[4];
-        if (!solve4(M, z)) return false;
+        if (!solve_kkt(J, rhs, z)) return false;
         V3d X;
         for (int i = 0; i < 3; ++i) X[i] = f.P[i] + dl[i];
         // A correction <= 2^-30 relative: quadratic convergence puts the next iterate near the
         // double floor; the step is taken and the loop ends after J is formed there (the
         // double-double steps that follow remove what is left; 2^-20 measured too coarse:
         // the double-double steps then stall on ill-conditioned GNSS geometry).
-        converged = std::fmax(std::fmax(std::fabs(z[0]), std::fabs(z[1])), std::fabs(z[2])) <= 0x1p-30 * vmax(X);
+        converged = max_abs3(z) <= 0x1p-30 * vmax(X);
         for (int i = 0; i < 3; ++i) dl[i] += z[i];
         if (!project(f, dl) || !evaluate(f, dl, e)) return false;
     }
     return false;
-}
-
-bool solve_linear4(const double J[4][4], const double b[4], double z[4]) noexcept {
-    double M[4][5];
-    for (int i = 0; i < 4; ++i) {
-        for (int j = 0; j < 4; ++j) M[i][j] = J[i][j];
-        M[i][4] = b[i];
-    }
-    return solve4(M, z);
 }
 
 void start_point(const LocalFrame& f, V3d& dl) noexcept {

@@ -22,10 +22,18 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 
 namespace alhazen::ellipsoid {
 
 using V3d = std::array<double, 3>;
+
+/// max |z_i| over i < 3, for finite z (no libm call, unlike std::fmax).
+inline double max_abs3(const double z[]) noexcept {
+    const double a = std::fabs(z[0]), b = std::fabs(z[1]), c = std::fabs(z[2]);
+    const double m = a > b ? a : b;
+    return m > c ? m : c;
+}
 
 /// The data in the local frame at P (see the file comment).
 struct LocalFrame {
@@ -55,7 +63,21 @@ void start_point(const LocalFrame& f, V3d& delta) noexcept;
 bool newton_quick(const LocalFrame& f, V3d& delta, double& mu, double J[4][4]) noexcept;
 
 /// Solves J z = b (4 x 4, Gaussian elimination with partial pivoting, double);
-/// false when a pivot is 0 or z is not finite.
+/// false when a pivot is 0 or z is not finite (ell_kkt_linear.cpp).
 bool solve_linear4(const double J[4][4], const double b[4], double z[4]) noexcept;
+
+/// The factorization of solve_linear4, for several right-hand sides: the same
+/// result bit for bit as solve_linear4 with the same J.
+struct Lu4 {
+    double a[4][4];  ///< multipliers below the diagonal, reciprocal pivots on it, U above
+    int piv[4];      ///< the row exchanged with row c at step c
+};
+bool lu4_factor(const double J[4][4], Lu4& f) noexcept;
+bool lu4_solve(const Lu4& f, const double b[4], double z[4]) noexcept;
+
+/// Solves J z = b for the KKT Jacobian J = [[-H, -n], [n^T, 0]] (H symmetric) through
+/// H = L D L^T and the Schur complement n.H^-1 n when those pivots are positive, by
+/// solve_linear4 otherwise; false when z is not finite (ell_kkt_linear.cpp).
+bool solve_kkt(const double J[4][4], const double b[4], double z[4]) noexcept;
 
 }  // namespace alhazen::ellipsoid

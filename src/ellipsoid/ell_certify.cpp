@@ -546,11 +546,44 @@ struct Certifier::Impl {
 Certifier::Certifier(const ExactSetup& st) : p_(new Impl(st)) {}
 Certifier::~Certifier() = default;
 
+namespace {
+
+// Working precision rounded up to a multiple of 64 bits (at least 192), so that the
+// rounding stage's first requests are served by one certificate.
+long working_prec(long prec, long e) {
+    const long p = std::max(192L, prec + std::max(0L, e) + 24);
+    return (p + 63) / 64 * 64;
+}
+
+}  // namespace
+
+bool Certifier::certify_from(const double hi[3], const double lo[3], double mu, long shift, long prec) {
+    const long p = working_prec(prec, p_->st.e);
+    if (p_->done >= p) return true;
+    Impl& c = *p_;
+    for (std::size_t i = 0; i < 4; ++i) mpfr_set_prec(c.m[i].v, static_cast<mpfr_prec_t>(p));
+    for (std::size_t i = 0; i < 3; ++i) {
+        mpfr_set_d(c.m[i].v, hi[i], MPFR_RNDN);  // exact
+        mpfr_add_d(c.m[i].v, c.m[i].v, lo[i], MPFR_RNDN);
+        mpfr_mul_2si(c.m[i].v, c.m[i].v, shift, MPFR_RNDN);
+    }
+    mpfr_set_d(c.m[3].v, mu, MPFR_RNDN);
+    mpfr_mul_2si(c.m[3].v, c.m[3].v, shift, MPFR_RNDN);
+    c.have_approx = true;
+    c.acc = 96;  // about the double-double point's accuracy: certify() refines from here
+    try {
+        long dexp = 0;
+        if (c.newton_step(static_cast<mpfr_prec_t>(p + 16), dexp) && c.krawczyk(p)) {
+            c.acc = p;
+            return true;
+        }
+    } catch (const KFail&) {
+    }
+    return certify(prec);
+}
+
 bool Certifier::certify(long prec) {
-    // Working precision rounded up to a multiple of 64 bits (at least 192), so that the
-    // rounding stage's first requests are served by one certificate.
-    long p = std::max(192L, prec + std::max(0L, p_->st.e) + 24);
-    p = (p + 63) / 64 * 64;
+    const long p = working_prec(prec, p_->st.e);
     if (p_->done >= p) return true;
     try {
         if (!p_->start(p) || !p_->refine(p)) return false;

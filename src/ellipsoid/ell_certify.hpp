@@ -40,6 +40,13 @@ public:
     /// is about 2^(e + 16 - prec).  False when the certificate failed.
     bool certify(long prec);
 
+    /// certify(prec) from a given approximation (docs/ellipsoid.md §9 step 6): the
+    /// scaled KKT point X_i = (hi_i + lo_i) 2^shift, mu 2^shift (the filter's
+    /// double-double point, in a scaling 2^shift times this setup's), one Newton step
+    /// at the working precision, then Krawczyk's test; when that fails, certify(prec)
+    /// (Newton's method from there).  The setup's invariants are not used.
+    bool certify_from(const double hi[3], const double lo[3], double mu, long shift, long prec);
+
     /// The enclosure of N_i from the last successful certify (MPFR values).
     void get(int i, mpfr_t lo, mpfr_t hi) const;
 

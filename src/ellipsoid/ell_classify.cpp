@@ -76,7 +76,7 @@ bool is_double_ellipsoid_query(const EllipsoidQuery& q) noexcept {
     return true;
 }
 
-ExactSetup make_setup(const EllipsoidQuery& q) {
+ExactSetup make_setup(const EllipsoidQuery& q, bool invariants) {
     require_finite_fields(q);
     ExactSetup st;
     mpq_class amax(0);
@@ -91,16 +91,18 @@ ExactSetup make_setup(const EllipsoidQuery& q) {
     }
     st.at_infinity = q.l_is_direction;
     if (st.degenerate) return st;
-    mpq_class a(0), b(0), c(0);
-    for (int i = 0; i < 3; ++i) {
-        a += st.s[i] * st.s[i] / st.axis2[i];
-        b += st.s[i] * st.l[i] / st.axis2[i];
-        c += st.l[i] * st.l[i] / st.axis2[i];
+    if (invariants) {
+        mpq_class a(0), b(0), c(0);
+        for (int i = 0; i < 3; ++i) {
+            a += st.s[i] * st.s[i] / st.axis2[i];
+            b += st.s[i] * st.l[i] / st.axis2[i];
+            c += st.l[i] * st.l[i] / st.axis2[i];
+        }
+        st.a = a;
+        st.b = b;
+        st.cc = c;
+        st.G = st.at_infinity ? mpq_class((a - 1) * c - b * b) : mpq_class((a - 1) * (c - 1) - (b - 1) * (b - 1));
     }
-    st.a = a;
-    st.b = b;
-    st.cc = c;
-    st.G = st.at_infinity ? mpq_class((a - 1) * c - b * b) : mpq_class((a - 1) * (c - 1) - (b - 1) * (b - 1));
     st.e = ceil_log2(amax);
     for (int i = 0; i < 3; ++i) {
         st.ss[i] = scale2(st.s[i], -st.e);

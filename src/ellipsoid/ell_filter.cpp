@@ -90,20 +90,19 @@ DD neg(const DD& a) { return DD{-a.h, -a.l}; }
 
 namespace {
 
-// The semi-axes' part of the setup (e, d), which a stream of queries on one datum shares:
-// each thread keeps the last one, keyed by the exact axes (binary64 values compared as
-// doubles, rationals by their canonical text).
+// The semi-axes' part of the setup (e, 2^e, 2^-e, d), which a stream of queries on one datum
+// shares: each thread keeps the last one, keyed by the exact axes (Number::same_value: binary64
+// values compared as doubles, rationals by their canonical text, without allocating).
 struct AxesPart {
     bool ok = false;
     int e = 0;
+    double up = 1.0, down = 1.0;
     std::array<DI, 3> d{};
 };
 
 struct AxesCache {
     bool valid = false;
-    std::array<bool, 3> is_double{};
-    std::array<double, 3> value{};
-    std::array<std::string, 3> text;
+    Point axes;
     AxesPart part;
 };
 
@@ -120,7 +119,8 @@ AxesPart axes_part(const Point& axes) {
     if (axes[0].as_double() == axes[1].as_double() && axes[1].as_double() == axes[2].as_double()) return out;
     if (!(amax >= 0x1p-300 && amax <= 0x1p300) || !(amin >= amax * 0x1p-20)) return out;
     (void)std::frexp(amax, &out.e);  // amax = m 2^e, m in [1/2, 1)
-    const double down = std::ldexp(1.0, -out.e);
+    out.up = std::ldexp(1.0, out.e);
+    const double down = out.down = std::ldexp(1.0, -out.e);
     for (int i = 0; i < 3; ++i) {
         const DI a = paths::di_scale(ax[i], down);
         out.d[i] = paths::di_div<kF>(paths::di_exact(1.0), paths::di_mul<kF>(a, a));
@@ -133,16 +133,10 @@ AxesPart axes_part(const Point& axes) {
 const AxesPart& cached_axes_part(const Point& axes) {
     thread_local AxesCache cache;
     bool hit = cache.valid;
-    for (int i = 0; i < 3 && hit; ++i)
-        hit = axes[i].is_double() == cache.is_double[i] && axes[i].as_double() == cache.value[i] &&
-              (axes[i].is_double() || axes[i].exact_text() == cache.text[i]);
+    for (int i = 0; i < 3 && hit; ++i) hit = axes[i].same_value(cache.axes[i]);
     if (!hit) {
-        cache.valid = false;  // until complete (exact_text may throw)
-        for (int i = 0; i < 3; ++i) {
-            cache.is_double[i] = axes[i].is_double();
-            cache.value[i] = axes[i].as_double();
-            cache.text[i] = axes[i].is_double() ? std::string() : axes[i].exact_text();
-        }
+        cache.valid = false;  // until complete (copying or exact_text may throw)
+        cache.axes = axes;
         cache.part = axes_part(axes);
         cache.valid = true;
     }
@@ -157,7 +151,7 @@ bool make_double_setup(const EllipsoidQuery& q, DoubleSetup& ds) {
         if (!q.s[i].is_double() || !q.l[i].is_double() || !q.center[i].is_double()) return false;
     const AxesPart& ap = cached_axes_part(q.axes);
     if (!ap.ok) return false;
-    const double up = std::ldexp(1.0, ap.e), down = std::ldexp(1.0, -ap.e);
+    const double up = ap.up, down = ap.down;
     ds.up = up;
     ds.d = ap.d;
     for (int i = 0; i < 3; ++i) {

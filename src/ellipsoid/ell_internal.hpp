@@ -37,7 +37,9 @@ struct ExactSetup {
 void require_finite_fields(const EllipsoidQuery& q);
 
 /// Builds the setup (require_finite first: std::invalid_argument naming the field).
-ExactSetup make_setup(const EllipsoidQuery& q);
+/// invariants = false leaves a, b, cc, G at 0 (only the scaled data, for a certifier
+/// seeded with its approximation: docs/ellipsoid.md §9 step 6).
+ExactSetup make_setup(const EllipsoidQuery& q, bool invariants = true);
 
 /// The exact classification (docs/ellipsoid.md §2, §5) of the setup.
 Classification classify_setup(const ExactSetup& st, const EllipsoidQuery& q);

@@ -155,7 +155,7 @@ ALHAZEN_INLINE bool approximate_dd_t(const DoubleSetup& ds, KktPoint& m) noexcep
         if (!kkt_eval<DDops<Fm>>(ds, m.x, DD{m.mu, 0.0}, F, nullptr)) return false;
         double b[4], z[4];
         for (int i = 0; i < 4; ++i) b[i] = -paths::dd_round(F[i]);
-        if (!solve_linear4(m.J, b, z)) return false;
+        if (!solve_kkt(m.J, b, z)) return false;
         for (int i = 0; i < 3; ++i) m.x[i] = paths::dd_add_d<Fm>(m.x[i], z[i]);
         m.mu += z[3];
         double rs2 = 0, rl2 = 0;
@@ -163,7 +163,7 @@ ALHAZEN_INLINE bool approximate_dd_t(const DoubleSetup& ds, KktPoint& m) noexcep
             rs2 += (ds.s[i].h - m.x[i].h) * (ds.s[i].h - m.x[i].h);
             rl2 += (ds.l[i].h - m.x[i].h) * (ds.l[i].h - m.x[i].h);
         }
-        const double zmax = std::fmax(std::fmax(std::fabs(z[0]), std::fabs(z[1])), std::fabs(z[2]));
+        const double zmax = max_abs3(z);
         if (!(zmax * zmax > 0x1p-90 * std::sqrt(std::fmin(rs2, rl2)))) break;
     }
     return finite_dd(m.x[0]) && finite_dd(m.x[1]) && finite_dd(m.x[2]) && m.mu > 0 && std::isfinite(m.mu);
@@ -174,10 +174,12 @@ ALHAZEN_INLINE bool certify_dd_t(const DoubleSetup& ds, const KktPoint& m0, std:
     KktPoint m = m0;
     // Y = J^-1, column by column (any real matrix is valid; a good one makes the test pass).
     double Y[4][4];
+    Lu4 lu;
+    if (!lu4_factor(m.J, lu)) return false;
     for (int c = 0; c < 4; ++c) {
         double e[4] = {0, 0, 0, 0}, col[4];
         e[c] = 1.0;
-        if (!solve_linear4(m.J, e, col)) return false;
+        if (!lu4_solve(lu, e, col)) return false;
         for (int r = 0; r < 4; ++r) Y[r][c] = col[r];
     }
     // Y F(m); while its X part exceeds 2^-96 relative (m not yet at the double-double floor),

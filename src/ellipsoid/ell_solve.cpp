@@ -18,8 +18,11 @@
 //   That is Path::exact.  Path::certified first runs the floating-point filter
 //   (ell_filter.hpp, docs/ellipsoid.md §9): interval classification, double /
 //   double-double approximation, Krawczyk's test in double-double intervals,
-//   the rounding test and enclosures on a dyadic grid; any decline runs the
-//   steps above (counted per reason in CertifiedStats).
+//   the rounding test and enclosures on a dyadic grid; when the certificate,
+//   the rounding test or the enclosure width declines, the MPFR certificate
+//   seeded with the filter's point and the rounding stage above (§9 step 6,
+//   counted in CertifiedStats::continued); any other decline, or a decline of
+//   that step, runs the steps above (counted per reason in CertifiedStats).
 //   Path::fast (§7): the filter's classification and double-double
 //   approximation, rounded once; otherwise exact classification, closed forms
 //   rounded exactly, the damped double iteration, and the certified N when
@@ -223,23 +226,9 @@ using namespace ellipsoid;
 
 namespace {
 
-// The MPFR path (Path::exact, and the certified path's fallback): steps 1-3 of the file comment.
-Result solve_mpfr(const EllipsoidQuery& q, const SolveOptions& opt) {
-    core::RecordBudget budget;
-    const ExactSetup st = make_setup(q);
-    Result r;
-    r.classification = classify_setup(st, q);
-    if (r.classification.status != Status::reflects) return r;
-    std::array<mpq_class, 3> exact;
-    if (closed_form(st, r.classification, exact)) {
-        for (int i = 0; i < 3; ++i) {
-            r.n[i] = core::round_rational(exact[i]);
-            if (opt.want_enclosure) r.enclosure[i].lo = r.enclosure[i].hi = core::rational_text(exact[i]);
-        }
-        r.n_exact = true;
-        return r;
-    }
-    Certifier cert(st);
+// Step 3 of the file comment: N rounded (and enclosed) through the rounding stage from the
+// certifier's enclosures.
+void round_certified(const ExactSetup& st, Certifier& cert, const SolveOptions& opt, Result& r) {
     const long cap = std::max(2L * opt.bits, 2048L) + 64;
     bool all_exact = true;
     Candidate cand;
@@ -258,7 +247,51 @@ Result solve_mpfr(const EllipsoidQuery& q, const SolveOptions& opt) {
         }
         r.n_exact = true;
     }
+}
+
+// The MPFR path (Path::exact, and the certified path's fallback): steps 1-3 of the file comment.
+Result solve_mpfr(const EllipsoidQuery& q, const SolveOptions& opt) {
+    core::RecordBudget budget;
+    const ExactSetup st = make_setup(q);
+    Result r;
+    r.classification = classify_setup(st, q);
+    if (r.classification.status != Status::reflects) return r;
+    std::array<mpq_class, 3> exact;
+    if (closed_form(st, r.classification, exact)) {
+        for (int i = 0; i < 3; ++i) {
+            r.n[i] = core::round_rational(exact[i]);
+            if (opt.want_enclosure) r.enclosure[i].lo = r.enclosure[i].hi = core::rational_text(exact[i]);
+        }
+        r.n_exact = true;
+        return r;
+    }
+    Certifier cert(st);
+    round_certified(st, cert, opt, r);
     return r;
+}
+
+// §9 step 6: the filter's double-double point m, certified in MPFR (Certifier::certify_from:
+// one Newton step at the working precision, Krawczyk's test there), then the MPFR path's
+// rounding stage; the classification is the filter's.  False, r unchanged, when that first
+// certificate fails or the rounding stage finds the query undecided (§6): the whole MPFR
+// path then answers.
+bool solve_continued(const EllipsoidQuery& q, const DoubleSetup& ds, const KktPoint& m, const SolveOptions& opt,
+                     Result& r) {
+    core::RecordBudget budget;
+    const ExactSetup st = make_setup(q, false);
+    Certifier cert(st);
+    const double hi[3] = {m.x[0].h, m.x[1].h, m.x[2].h}, lo[3] = {m.x[0].l, m.x[1].l, m.x[2].l};
+    if (!cert.certify_from(hi, lo, m.mu, std::ilogb(ds.up) - st.e, opt.bits)) return false;
+    Result out;
+    out.classification = r.classification;
+    try {
+        round_certified(st, cert, opt, out);
+    } catch (const std::runtime_error& ex) {
+        if (std::string(ex.what()).rfind("undecided: ", 0) == 0) return false;
+        throw;
+    }
+    r = out;
+    return true;
 }
 
 Result mpfr_fallback(const EllipsoidQuery& q, const SolveOptions& opt, CertifiedStats* stats, FallbackReason why) {
@@ -271,6 +304,26 @@ Result mpfr_fallback(const EllipsoidQuery& q, const SolveOptions& opt, Certified
 
 // The largest bits the filter serves (its enclosures are ~2^-70 wide on the Earth).
 constexpr int filter_max_bits = 100;
+
+// §9 steps 4-5: Krawczyk's test in double-double intervals at m, the rounding test and the
+// enclosures; true when all passed (r.n and r.enclosure set), else false and the step that
+// declined in why.
+bool filter_certify_round(const DoubleSetup& ds, const KktPoint& m, const SolveOptions& opt, Result& r,
+                          FallbackReason& why) {
+    std::array<paths::DI, 3> n;
+    why = FallbackReason::certificate;
+    if (!certify_dd(ds, m, n)) return false;
+    for (int i = 0; i < 3; ++i) {
+        why = FallbackReason::rounding;
+        if (!paths::di_round_nearest(n[i], r.n[i])) return false;
+        why = FallbackReason::enclosure;
+        if (opt.want_enclosure &&
+            (!(2.0 * n[i].r <= std::ldexp(1.0, -(opt.bits + 1))) ||
+             !paths::endpoints(n[i], -(opt.bits + 3), r.enclosure[i].lo, r.enclosure[i].hi)))
+            return false;
+    }
+    return true;
+}
 
 // The certified path (docs/ellipsoid.md §9): the floating-point filter, else the MPFR path.
 Result solve_filtered(const EllipsoidQuery& q, const SolveOptions& opt, CertifiedStats* stats) {
@@ -290,17 +343,17 @@ Result solve_filtered(const EllipsoidQuery& q, const SolveOptions& opt, Certifie
     if (has_symmetric_coordinate(ds)) return mpfr_fallback(q, opt, stats, FallbackReason::other_flag);
     KktPoint m;
     if (!approximate_dd(ds, m)) return mpfr_fallback(q, opt, stats, FallbackReason::convergence);
-    std::array<paths::DI, 3> n;
-    if (!certify_dd(ds, m, n)) return mpfr_fallback(q, opt, stats, FallbackReason::certificate);
-    for (int i = 0; i < 3; ++i) {
-        if (!paths::di_round_nearest(n[i], r.n[i])) return mpfr_fallback(q, opt, stats, FallbackReason::rounding);
-        if (opt.want_enclosure &&
-            (!(2.0 * n[i].r <= std::ldexp(1.0, -(opt.bits + 1))) ||
-             !paths::endpoints(n[i], -(opt.bits + 3), r.enclosure[i].lo, r.enclosure[i].hi)))
-            return mpfr_fallback(q, opt, stats, FallbackReason::enclosure);
+    FallbackReason why{};
+    if (filter_certify_round(ds, m, opt, r, why)) {
+        r.n_exact = false;  // as the MPFR path: no coordinate fixed by symmetry, no rational candidate asked for
+        return r;
     }
-    r.n_exact = false;  // as the MPFR path: no coordinate fixed by symmetry, no rational candidate asked for
-    return r;
+    // Step 6: continue from m in MPFR (the whole MPFR path when that declines).
+    if (solve_continued(q, ds, m, opt, r)) {
+        if (stats) ++stats->continued;
+        return r;
+    }
+    return mpfr_fallback(q, opt, stats, why);
 }
 
 // The fast path of before the filter (exact classification in GMP); NaN when unconverged.

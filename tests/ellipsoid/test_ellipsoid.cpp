@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,10 @@ mpq_class Q(const std::string& text) {
 }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+// One ulp at x: the larger gap to a neighbouring double.
+double ulp_of(double x) {
+    return std::fmax(std::fabs(std::nextafter(x, INFINITY) - x), std::fabs(x - std::nextafter(x, -INFINITY)));
+}
 
 }  // namespace
 
@@ -307,7 +312,7 @@ mpq_class endpoint_q(const Endpoint& e) {
 }
 
 struct FilterCounts {
-    long compared = 0, reflecting = 0, by_filter = 0;
+    long compared = 0, reflecting = 0, by_filter = 0, continued = 0;
 };
 
 void compare_paths(const EllipsoidQuery& e, const std::string& what, int bits, FilterCounts& fc) {
@@ -333,12 +338,18 @@ void compare_paths(const EllipsoidQuery& e, const std::string& what, int bits, F
         BOOST_TEST(fr.classification.flags.bits == rx.classification.flags.bits);
         if (rx.classification.status != Status::reflects) return;
         ++fc.reflecting;
+        // Answered by the filter (steps 1-5, or continued in MPFR from its point: step 6).
         const bool filtered = st.solve_fallbacks == 0 && st.classify_fallbacks == 0;
         fc.by_filter += filtered;
+        fc.continued += static_cast<long>(st.continued);
+        BOOST_TEST(st.continued + st.solve_fallbacks <= 1u);
         for (int k = 0; k < 3; ++k) {
             BOOST_TEST(same_bits(rc.n[k], rx.n[k]), "N_" << k << " " << rc.n[k] << " vs " << rx.n[k]);
             BOOST_TEST(std::isfinite(fr.n[k]));
-            if (filtered) BOOST_TEST(same_bits(fr.n[k], rc.n[k]), "fast N_" << k);
+            // The fast path rounds the double-double point that steps 4-5 certify; where step 6 was
+            // needed that point did not decide, and the fast N is checked to 1 ulp.
+            if (filtered && st.continued == 0) BOOST_TEST(same_bits(fr.n[k], rc.n[k]), "fast N_" << k);
+            if (st.continued) BOOST_TEST(std::fabs(fr.n[k] - rc.n[k]) <= ulp_of(rc.n[k]), "fast N_" << k);
             const mpq_class clo = endpoint_q(rc.enclosure[k].lo), chi = endpoint_q(rc.enclosure[k].hi);
             const mpq_class xlo = endpoint_q(rx.enclosure[k].lo), xhi = endpoint_q(rx.enclosure[k].hi);
             BOOST_TEST(clo <= chi);
@@ -387,6 +398,75 @@ BOOST_AUTO_TEST_CASE(filter_matches_mpfr_path) {
     std::printf("filter vs MPFR, all families triaxial: %ld compared, %ld reflecting, %ld answered by the filter\n",
                 all.compared, all.reflecting, all.by_filter);
     BOOST_TEST(all.by_filter > 0);
+}
+
+// Near-horizon geometry on WGS84, where the double-double enclosure of §9 step 5 is too wide at
+// 64 bits (Y ~ 1/mu magnifies F's rounding bound) and the filter continues in MPFR from its
+// point (step 6).  Each query is built so that its answer is known to reflect: N0 is a point of
+// WGS84 at geodetic latitude phi and longitude lam (N0 = (r cos phi cos lam, r cos phi sin lam,
+// r (1 - e^2) sin phi), r = a / sqrt(1 - e^2 sin^2 phi)), whose outward normal is
+// n = (cos phi cos lam, cos phi sin lam, sin phi); with t a unit tangent at N0,
+// L = N0 + 2e7 (cos th t + sin th n) and S = N0 + rho (-cos th t + sin th n) are mirror images
+// in the normal line, so the reflection law holds at N0 with elevation th, and both lie strictly
+// above the tangent plane (th > 0), which supports E: the segment misses int E (Theorem E1).  (S
+// and L are rounded to doubles, so N is only near N0: the test compares with Path::exact, not
+// with N0.)  Status, flags, rounded N, n_exact and the enclosures are checked as above.
+BOOST_AUTO_TEST_CASE(filter_continues_near_horizon) {
+    Point wgs;
+    BOOST_REQUIRE(ellipsoid_datum("wgs84", wgs));
+    const double a = 6378137.0, f = 1.0 / 298.257223563, e2 = f * (2 - f);
+    std::mt19937_64 rng(alhazen_test::test_seed("filter_continues_near_horizon", 29));
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    FilterCounts fc;
+    long built = 0;
+    for (long k = 0; k < alhazen_test::iterations(24); ++k) {
+        const double phi = (U(rng) * 170 - 85) * M_PI / 180, lam = (U(rng) * 360 - 180) * M_PI / 180;
+        const double az = U(rng) * 2 * M_PI;
+        // elevations 0.0002-0.05 degrees (log-uniform: the GNSS queries that needed step 6 had
+        // 0.0001-0.034), receivers 20-3000 km from N0 along the ray
+        const double th = 0.0002 * std::pow(250.0, U(rng)) * M_PI / 180, rho = 2e4 * std::pow(150.0, U(rng));
+        const double r = a / std::sqrt(1 - e2 * std::sin(phi) * std::sin(phi));
+        const double N0[3] = {r * std::cos(phi) * std::cos(lam), r * std::cos(phi) * std::sin(lam),
+                              r * (1 - e2) * std::sin(phi)};
+        const double n[3] = {std::cos(phi) * std::cos(lam), std::cos(phi) * std::sin(lam), std::sin(phi)};
+        const double east[3] = {-std::sin(lam), std::cos(lam), 0.0};
+        const double north[3] = {-std::sin(phi) * std::cos(lam), -std::sin(phi) * std::sin(lam), std::cos(phi)};
+        EllipsoidQuery e;
+        e.axes = wgs;
+        for (int i = 0; i < 3; ++i) {
+            const double t = std::cos(az) * east[i] + std::sin(az) * north[i];
+            e.l[i] = Number(N0[i] + 2e7 * (std::cos(th) * t + std::sin(th) * n[i]));
+            e.s[i] = Number(N0[i] + rho * (-std::cos(th) * t + std::sin(th) * n[i]));
+        }
+        BOOST_TEST(int(classify_ellipsoid(e).status) == int(Status::reflects));
+        ++built;
+        compare_paths(e, "near horizon #" + std::to_string(k), 64, fc);
+    }
+    // Queries of the GNSS families (seed 11) whose double-double enclosure was too wide at 64
+    // bits (they fell back to the whole MPFR path before step 6).
+    const double cases[][6] = {
+        // gnss_leo #2836, gnss_leo #5611, gnss_aircraft #9432, gnss_aircraft #11272, gnss_surface #102, gnss_surface #2368
+        {0x1.40aff980ccc0ep+22, 0x1.01d406dbf0f4bp+21, 0x1.e02b9b5e0092bp+21, -0x1.13387f0a52d34p+24, -0x1.ecab4e1d1d7b2p+21, 0x1.243a334525693p+24},
+        {0x1.9a5b33218fbe5p+22, -0x1.21ea6185ba10ep+20, 0x1.b5e4b77ed7306p+18, -0x1.e0c542e90c91ep+22, -0x1.1535538f29c8ap+24, 0x1.0eece4b8d2cbfp+24},
+        {-0x1.e194f0b196a0ep+21, 0x1.a54c093531873p+21, 0x1.bbcf3cac688dep+21, 0x1.6efe535aeeccp+22, 0x1.7860842c92927p+24, -0x1.e04f6c5d0f4f3p+22},
+        {0x1.784641db16acdp+22, 0x1.f2c88bee9fbbap+18, 0x1.7ccbeedb54701p+20, 0x1.2a758c50d3c0ap+21, -0x1.1682acdc3544fp+24, 0x1.24c43c0080d4ap+24},
+        {0x1.7e3e5abbdfeecp+21, 0x1.cf2bdef9d6747p+21, -0x1.ee2d7e29e9017p+21, 0x1.742624730a1a7p+24, -0x1.4356067c29fe3p+23, -0x1.bb864fcb47c8fp+17},
+        {0x1.7d0d3f74f5a2fp+21, -0x1.1b599653fbf64p+21, 0x1.3481f8d7e7a9ep+22, -0x1.3857f0ac4d3c9p+24, -0x1.12e7bb00a1a61p+23, 0x1.b64ef5286c2bfp+23}
+    };
+    for (const auto& c : cases) {
+        EllipsoidQuery e;
+        e.axes = wgs;
+        for (int i = 0; i < 3; ++i) {
+            e.s[i] = Number(c[i]);
+            e.l[i] = Number(c[3 + i]);
+        }
+        compare_paths(e, "gnss near horizon", 64, fc);
+    }
+    std::printf("near horizon on WGS84: %ld compared, %ld reflecting, %ld by the filter, %ld of them continued in MPFR\n",
+                fc.compared, fc.reflecting, fc.by_filter, fc.continued);
+    BOOST_TEST(fc.compared == built + static_cast<long>(sizeof cases / sizeof cases[0]));
+    BOOST_TEST(fc.continued > 0);  // the step is exercised
+    BOOST_TEST(fc.by_filter == fc.reflecting);  // none needed the whole MPFR path
 }
 
 // The one query of the GNSS benchmark (gnss_leo, seed 7, #228) where the fast path of before

@@ -62,9 +62,8 @@ bool evaluate(const LocalFrame& f, const V3d& dl, Eval& e) {
 void kkt_system(const LocalFrame& f, const V3d& dl, const Eval& e, double J[4][4], double rhs[4]) {
     const double irl = 1.0 / e.rl, irs = 1.0 / e.rs;
     for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j)
-            J[i][j] = -((i == j) - e.u[i] * e.u[j]) * irl - ((i == j) - e.v[i] * e.v[j]) * irs -
-                      (i == j ? e.mu * f.d[i] : 0.0);
+        J[i][i] = -(1.0 - e.u[i] * e.u[i]) * irl - (1.0 - e.v[i] * e.v[i]) * irs - e.mu * f.d[i];
+        for (int j = i + 1; j < 3; ++j) J[i][j] = J[j][i] = e.u[i] * e.u[j] * irl + e.v[i] * e.v[j] * irs;
         J[i][3] = -e.n[i];
         J[3][i] = e.n[i];
         rhs[i] = -e.r[i];

@@ -64,8 +64,17 @@ struct DDops {
     ALHAZEN_INLINE static T add_d(const T& a, double b) { return paths::dd_add_d<F>(a, b); }
     ALHAZEN_INLINE static T half(const T& a) { return paths::dd_scale(a, 0.5); }
     ALHAZEN_INLINE static T neg(const T& a) { return DD{-a.h, -a.l}; }
+    // 1/sqrt(a): y0 = RN(1/RN(sqrt(a.h))) (relative error below 2^-51), one Newton step for
+    // a^(-1/2), y = y0 (1 + e/2) with e = 1 - a y0^2 in double-double (|e| < 2^-50): relative
+    // error about (3/8) e^2 + 2^-104 (an approximation: no bound is used).
     ALHAZEN_INLINE static T inv_sqrt(const T& a) {
-        return a.h > 0 ? paths::dd_div<F>(DD{1.0, 0.0}, paths::dd_sqrt<F>(a)) : DD{HUGE_VAL, 0.0};
+        if (!(a.h > 0)) return DD{HUGE_VAL, 0.0};
+        const double y0 = 1.0 / std::sqrt(a.h);
+        const DD w = paths::dd_mul_d<F>(paths::dd_mul_d<F>(a, y0), y0);
+        const double e = (1.0 - w.h) - w.l;  // 1 - w.h is exact (w.h within 2^-50 of 1)
+        DD y;
+        y.h = paths::fast_two_sum(y0, 0.5 * e * y0, y.l);
+        return y;
     }
     ALHAZEN_INLINE static bool ok(const T& a) { return std::isfinite(a.h); }
 };

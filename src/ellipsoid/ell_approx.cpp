@@ -30,7 +30,7 @@ bool project(const LocalFrame& f, V3d& dl) {
 
 struct Eval {
     V3d u, v, n, r;  // unit vectors, normal D X, tangential residual u + v - mu n
-    double rl = 0, rs = 0, mu = 0, res = 0;
+    double rl = 0, rs = 0, irl = 0, irs = 0, mu = 0, res = 0;  // irl = 1/rl (0 at infinity), irs = 1/rs
 };
 
 bool evaluate(const LocalFrame& f, const V3d& dl, Eval& e) {
@@ -44,10 +44,11 @@ bool evaluate(const LocalFrame& f, const V3d& dl, Eval& e) {
     e.rs = std::sqrt(dot(ws, ws));
     if (!(e.rl > 0) || !(e.rs > 0) || (!f.inf && !std::isfinite(e.rl)) || !std::isfinite(e.rs)) return false;
     V3d w;
-    const double irl = 1.0 / e.rl, irs = 1.0 / e.rs;  // (irl = 0 at infinity: u = dir)
+    e.irl = 1.0 / e.rl;  // (0 at infinity: u = dir)
+    e.irs = 1.0 / e.rs;
     for (int i = 0; i < 3; ++i) {
-        e.u[i] = f.inf ? f.dir[i] : wl[i] * irl;
-        e.v[i] = ws[i] * irs;
+        e.u[i] = f.inf ? f.dir[i] : wl[i] * e.irl;
+        e.v[i] = ws[i] * e.irs;
         w[i] = e.u[i] + e.v[i];
     }
     const double nn = dot(e.n, e.n);
@@ -60,7 +61,7 @@ bool evaluate(const LocalFrame& f, const V3d& dl, Eval& e) {
 // The Jacobian of F at (X, mu) = (P + dl, e.mu) and the right-hand side -F of Newton's step:
 // dF/dX = -(I - u u^T)/rl - (I - v v^T)/rs - mu D (symmetric), dF/dmu = -n; last row (n^T, 0).
 void kkt_system(const LocalFrame& f, const V3d& dl, const Eval& e, double J[4][4], double rhs[4]) {
-    const double irl = 1.0 / e.rl, irs = 1.0 / e.rs;
+    const double irl = e.irl, irs = e.irs;
     for (int i = 0; i < 3; ++i) {
         J[i][i] = -(1.0 - e.u[i] * e.u[i]) * irl - (1.0 - e.v[i] * e.v[i]) * irs - e.mu * f.d[i];
         for (int j = i + 1; j < 3; ++j) J[i][j] = J[j][i] = e.u[i] * e.u[j] * irl + e.v[i] * e.v[j] * irs;

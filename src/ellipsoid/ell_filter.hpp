@@ -17,8 +17,11 @@
 //      double-double intervals, J over the box in double-double intervals
 //      reduced to double intervals, Y = J(m)^-1 in double; success proves the
 //      unique zero in the box, with mu > 0: the reflection point (Lemma E2).
-// Everything here is approximate except what the intervals prove; any false
-// return sends the query to the MPFR path (ell_certify.hpp).
+// Everything here is approximate except what the intervals prove.  A false
+// return of certify_dd (or an undecided rounding or too wide an enclosure)
+// continues from m in MPFR (docs/ellipsoid.md §9 step 6: Certifier::certify_from,
+// ell_solve.cpp); any other false return sends the query to the MPFR path
+// (ell_certify.hpp).
 // Internal header.
 #pragma once
 

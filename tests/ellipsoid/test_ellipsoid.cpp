@@ -22,7 +22,10 @@
 #include "alhazen/alhazen.hpp"
 #include "alhazen/ellipsoid.hpp"
 #include "datasets/families.hpp"
+#include "core/interval.hpp"
+#include "ellipsoid/ell_certify.hpp"
 #include "ellipsoid/ell_filter.hpp"
+#include "ellipsoid/ell_internal.hpp"
 #include "support/exact_input.hpp"
 #include "support/mpfr_interval.hpp"
 #include "support/random.hpp"
@@ -467,6 +470,53 @@ BOOST_AUTO_TEST_CASE(filter_continues_near_horizon) {
     BOOST_TEST(fc.compared == built + static_cast<long>(sizeof cases / sizeof cases[0]));
     BOOST_TEST(fc.continued > 0);  // the step is exercised
     BOOST_TEST(fc.by_filter == fc.reflecting);  // none needed the whole MPFR path
+}
+
+// §9 step 6's seeded certifier: Krawczyk's test accepts any centre, so any seed either
+// certifies or falls back to Newton's method from there (Certifier::certify), and whatever it
+// certifies encloses N: its enclosure must meet the MPFR path's.  Seeds: the filter's own point,
+// that point moved by 2^-30 relative (one Newton step does not reach the box's precision), and a
+// point far off (X at 0.9 of the filter's point, mu = 1).
+BOOST_AUTO_TEST_CASE(certify_from_any_seed) {
+    Point wgs;
+    BOOST_REQUIRE(ellipsoid_datum("wgs84", wgs));
+    long certified = 0, far = 0;
+    for (std::uint64_t i = 0; i < 3; ++i) {
+        EllipsoidQuery e = from_sphere(to_query(datasets::make_case(datasets::Family::gnss_leo, 31, i)));
+        e.axes = wgs;
+        ellipsoid::DoubleSetup ds;
+        Classification c;
+        BOOST_REQUIRE(ellipsoid::make_double_setup(e, ds));
+        if (!ellipsoid::classify_double(ds, c) || c.status != Status::reflects) continue;
+        ellipsoid::KktPoint m;
+        BOOST_REQUIRE(ellipsoid::approximate_dd(ds, m));
+        const Result rx = solve_ellipsoid(e, Path::exact);
+        const ellipsoid::ExactSetup st = ellipsoid::make_setup(e, false);
+        const long shift = std::ilogb(ds.up) - st.e;
+        for (int seed = 0; seed < 3; ++seed) {
+            double hi[3], lo[3];
+            for (int k = 0; k < 3; ++k) {
+                hi[k] = seed == 2 ? 0.9 * m.x[k].h : m.x[k].h * (seed == 1 ? 1 + 0x1p-30 : 1.0);
+                lo[k] = seed == 0 ? m.x[k].l : 0.0;
+            }
+            ellipsoid::Certifier cert(st);
+            const bool ok = cert.certify_from(hi, lo, seed == 2 ? 1.0 : m.mu, shift, 64);
+            if (seed < 2) BOOST_TEST(ok, "query " << i << " seed " << seed);
+            if (!ok) continue;
+            ++certified;
+            far += seed == 2;
+            for (int k = 0; k < 3; ++k) {
+                core::MpfrVar a(256), b(256);
+                cert.get(k, a, b);
+                const mpq_class xlo = endpoint_q(rx.enclosure[k].lo), xhi = endpoint_q(rx.enclosure[k].hi);
+                BOOST_TEST((mpfr_cmp_q(a, xhi.get_mpq_t()) <= 0 && mpfr_cmp_q(b, xlo.get_mpq_t()) >= 0),
+                           "query " << i << " seed " << seed << ": enclosures of N_" << k << " are disjoint");
+            }
+        }
+    }
+    std::printf("certify_from: %ld seeded certificates (of 3 seeds on each reflecting query), %ld from the far seed\n",
+                certified, far);
+    BOOST_TEST(certified >= 2);
 }
 
 // The one query of the GNSS benchmark (gnss_leo, seed 7, #228) where the fast path of before

@@ -51,6 +51,14 @@ if(NOT ALHAZEN_DRAGONBOX_INCLUDE OR NOT EXISTS "${ALHAZEN_DRAGONBOX_INCLUDE}/dra
   message(FATAL_ERROR "dragonbox/dragonbox.h not found: install libdragonbox-dev (scripts/install-deps.sh)")
 endif()
 
+# Highway (Debian libhwy-dev): the SIMD batch path's vector code, compiled once per
+# instruction set and dispatched at run time (src/paths/simd_fast.cpp, the only file that
+# includes it; docs/paths.md, "SIMD batch path").  libhwy.so chooses the target.
+find_package(hwy 1.0 CONFIG QUIET)
+if(NOT hwy_FOUND)
+  message(FATAL_ERROR "Highway (hwy) not found: install libhwy-dev (scripts/install-deps.sh)")
+endif()
+
 # --- Common compile options ---------------------------------------------------
 # The floating-point flags the error bounds rely on are stated and checked in
 # cmake/fp_model.cmake (docs/numeric.md); alhazen_options carries them and the
@@ -122,6 +130,14 @@ target_link_libraries(alhazen_paths PUBLIC alhazen_core)
 # would turn math-errno back on.)
 file(GLOB _alhazen_paths_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/paths/*.cpp)
 set_source_files_properties(${_alhazen_paths_srcs} PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# Highway's headers and its HWY_SHARED_DEFINE reach simd_fast.cpp only; alhazen_paths links libhwy.
+# (Its include directory only when it is not the compiler's own: -I/usr/include would
+# reorder the system headers and break libstdc++'s #include_next.)
+get_target_property(_hwy_inc hwy::hwy INTERFACE_INCLUDE_DIRECTORIES)
+list(REMOVE_ITEM _hwy_inc ${CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES})
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/paths/simd_fast.cpp PROPERTIES
+  COMPILE_DEFINITIONS HWY_SHARED_DEFINE INCLUDE_DIRECTORIES "${_hwy_inc}")
+target_link_libraries(alhazen_paths PRIVATE $<LINK_ONLY:hwy::hwy>)
 target_link_libraries(alhazen_formats PUBLIC alhazen_core)
 target_link_libraries(alhazen_datasets PUBLIC alhazen_ellipsoid alhazen_paths alhazen_formats alhazen_core)
 # ellipsoid: the reflection point on an ellipsoid (docs/ellipsoid.md); the sphere's exact

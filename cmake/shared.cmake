@@ -14,7 +14,7 @@ foreach(t IN LISTS ALHAZEN_COMPONENT_TARGETS)
 endforeach()
 add_dependencies(alhazen_shared ${ALHAZEN_COMPONENT_TARGETS})
 target_link_libraries(alhazen_shared PRIVATE -Wl,--whole-archive ${_whole} -Wl,--no-whole-archive
-  PkgConfig::MPFR PkgConfig::GMP Threads::Threads)
+  PkgConfig::MPFR PkgConfig::GMP hwy::hwy Threads::Threads)
 target_link_options(alhazen_shared PRIVATE "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/alhazen.map"
   "LINKER:--no-undefined")
 target_include_directories(alhazen_shared INTERFACE

@@ -30,6 +30,40 @@ struct FastResult {
 /// exceptions through (std::bad_alloc, a resource limit; docs/numeric.md).
 FastResult solve_fast(const DoubleQuery& q);
 
+/// The inputs of solve_fast_soa (structure of arrays): query i < n has
+/// S = (sx[i], sy[i], sz[i]), L = (lx[i], ly[i], lz[i]), C = (cx[i], cy[i],
+/// cz[i]) and R = r[i].
+struct FastSoaInput {
+    const double* sx = nullptr;
+    const double* sy = nullptr;
+    const double* sz = nullptr;
+    const double* lx = nullptr;
+    const double* ly = nullptr;
+    const double* lz = nullptr;
+    const double* cx = nullptr;
+    const double* cy = nullptr;
+    const double* cz = nullptr;
+    const double* r = nullptr;
+    std::size_t n = 0;
+};
+
+/// The outputs of solve_fast_soa: arrays of FastSoaInput::n entries.
+struct FastSoaOutput {
+    Status* status = nullptr;
+    std::uint16_t* flags = nullptr;  ///< Flags::bits
+    double* nx = nullptr;
+    double* ny = nullptr;
+    double* nz = nullptr;
+};
+
+/// Sets status[i], flags[i] and (nx[i], ny[i], nz[i]) to the classification
+/// and n of solve_fast(query i), bit for bit, for every i < in.n, computing
+/// the common case several queries at a time in SIMD lanes (docs/paths.md,
+/// "SIMD batch path"); throws what solve_fast throws for the first query in
+/// index order that makes it throw, after writing the outputs of the queries
+/// before it.
+void solve_fast_soa(const FastSoaInput& in, const FastSoaOutput& out);
+
 /// Why a certified answer needed the exact path: the step that failed
 /// (docs/paths.md, "Certified path"); CertifiedStats::fallback_by_reason.
 enum class FallbackReason : std::uint8_t {
@@ -102,8 +136,10 @@ Result solve(const Query& q, Path path, const SolveOptions& opt = {}, CertifiedS
 std::vector<Result> solve_batch(const std::vector<Query>& queries, Path path, const SolveOptions& opt = {},
                                 unsigned threads = 0, CertifiedStats* stats = nullptr);
 
-/// Returns, in input order, solve_fast(queries[i]) for every i, using
-/// `threads` worker threads (0 = all cores).
+/// Returns, in input order, solve_fast(queries[i]) for every i (bit for
+/// bit), computed by solve_fast_soa in blocks of 256 queries on `threads`
+/// worker threads (0 = all cores); rethrows the exception of the smallest
+/// index whose solve_fast throws.
 std::vector<FastResult> solve_fast_batch(const std::vector<DoubleQuery>& queries, unsigned threads = 0);
 
 }  // namespace alhazen

@@ -16,6 +16,7 @@
 
 #include "alhazen/alhazen.hpp"
 #include "core/parallel.hpp"
+#include "paths/paths_internal.hpp"
 
 namespace alhazen {
 
@@ -81,9 +82,14 @@ std::vector<Result> solve_batch(const std::vector<Query>& queries, Path path, co
 }
 
 std::vector<FastResult> solve_fast_batch(const std::vector<DoubleQuery>& queries, unsigned threads) {
+    // Blocks of fast_block_size queries through solve_fast_soa (the SIMD path, fast_soa.cpp); a
+    // block's exception is its first failing query's, so the smallest failing index's is rethrown.
     std::vector<FastResult> out(queries.size());
-    parallel::parallel_for(queries.size(), parallel::resolve_threads(threads, queries.size()),
-                           [&](std::size_t i, unsigned) { out[i] = solve_fast(queries[i]); });
+    const std::size_t bs = paths::fast_block_size, blocks = (queries.size() + bs - 1) / bs;
+    parallel::parallel_for(blocks, parallel::resolve_threads(threads, blocks), [&](std::size_t b, unsigned) {
+        const std::size_t i = b * bs, m = queries.size() - i < bs ? queries.size() - i : bs;
+        paths::solve_fast_block(queries.data() + i, m, out.data() + i);
+    });
     return out;
 }
 

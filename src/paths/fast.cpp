@@ -143,6 +143,11 @@ FastResult solve_fast_generic(const DoubleQuery& q) noexcept {
     return fast_generic(q);
 }
 
+FastResult solve_fast_instantiation(const DoubleQuery& q, bool fma) {
+    require_finite(q);
+    return fma && cpu_has_fma() ? fast_fma(q) : fast_generic(q);
+}
+
 }  // namespace paths
 
 FastResult solve_fast(const DoubleQuery& q) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 
 #include "alhazen/paths.hpp"
 #include "alhazen/types.hpp"
@@ -12,6 +13,23 @@ namespace alhazen::paths {
 /// Returns the fast path's answer computed by the instantiation without FMA
 /// (solve_fast picks the FMA one when the CPU has it); same contract.
 FastResult solve_fast_generic(const DoubleQuery& q) noexcept;
+
+/// Returns the answer of the instantiation with FMA when `fma` and the CPU
+/// has it (cpu_has_fma()), else of the one without; same contract as
+/// solve_fast (solve_fast is solve_fast_instantiation(q, cpu_has_fma())).
+FastResult solve_fast_instantiation(const DoubleQuery& q, bool fma);
+
+/// solve_fast_soa computed by the chosen SIMD target's kernel, the queries it
+/// does not decide by the scalar instantiation with the same arithmetic
+/// (FMA iff simd_kernel_fma()), whatever the CPU's scalar choice; returns
+/// how many queries the kernel decided.  Same contract as solve_fast_soa
+/// otherwise (tests call it for every target, simd_fast.hpp).
+std::size_t solve_fast_soa_kernel(const FastSoaInput& in, const FastSoaOutput& out);
+
+/// Sets out[k] = solve_fast(q[k]) for k < m, through solve_fast_soa (the
+/// batch's block, m <= fast_block_size); throws what solve_fast_soa throws.
+void solve_fast_block(const DoubleQuery* q, std::size_t m, FastResult* out);
+inline constexpr std::size_t fast_block_size = 256;
 
 /// solve_certified with the FMA instantiation allowed (when the CPU has it)
 /// or not; same contract as solve_certified.

@@ -37,6 +37,7 @@
 #include "core/parallel.hpp"
 #include "datasets/families.hpp"
 #include "paths/paths_internal.hpp"
+#include "paths/simd_fast.hpp"
 
 namespace alhazen::cli {
 
@@ -187,13 +188,14 @@ int run(int argc, char** argv) {
                     static_cast<unsigned long long>(count),
                     static_cast<unsigned long long>(std::min(exact_count, count)),
                     static_cast<unsigned long long>(seed), static_cast<unsigned long long>(reps), batch_threads));
-        emit(format("ns/query single thread (batch: solve_fast_batch on 1 thread, per query); ratios are time "
+        emit(format("ns/query single thread (batch: solve_fast_batch on 1 thread, per query, SIMD target %s); "
+                    "ratios are time "
                     "ratios of the same run;\nfallback = certified answers that needed the exact path; ulp = "
                     "med/p99/max over coordinates; mis = misclassified\n(fast: status or flags; seed: pair found vs "
                     "reflects); xT = batch speedup with %u threads; miss = per-family targets missed\n(F fast/seed > "
                     "0.6, B batch/seed > 0.15, C cert/fast > 2, D fast > 1 us, E cert > 2 us, X fallback > 1e-3,\nT "
                     "a speedup < 1.85 with 2+ threads)\n\n",
-                    batch_threads));
+                    paths::simd_target_name(), batch_threads));
         emit(format("%-21s %8s %8s %8s %8s %9s %7s %7s %7s %8s %9s %13s %4s %13s %4s %6s %6s %s\n", "family", "seed",
                     "fast", "batch", "cert", "exact", "fast/sd", "bat/sd", "cert/fs", "exact/ct", "fallback",
                     "fast ulp", "mis", "seed ulp", "mis", "fastxT", "certxT", "miss"));

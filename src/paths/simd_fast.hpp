@@ -1,5 +1,5 @@
 // alhazen paths — the SIMD batch kernel's entry points (docs/paths.md, "SIMD
-// batch path"): simd_fast.cpp compiles simd_kernel-inl.h once per instruction
+// batch path"): simd_fast.cpp compiles simd_kernel-inl.h (with simd_pack-inl.h) once per instruction
 // set (Highway: SSSE3, SSE4, AVX2, AVX-512 and a one-lane scalar fallback) and
 // picks the best the CPU has at run time (HWY_DYNAMIC_DISPATCH); fast_soa.cpp
 // sends the lanes it does not decide to the scalar fast path.  Only

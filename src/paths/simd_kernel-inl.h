@@ -38,6 +38,7 @@
 
 #include "hwy/highway.h"
 #include "paths/filters.hpp"
+#include "paths/simd_pack-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace alhazen::paths::HWY_NAMESPACE {
@@ -46,14 +47,21 @@ namespace hn = hwy::HWY_NAMESPACE;
 /// Whether this target's kernel matches the scalar instantiation with FMA.
 inline constexpr bool kSimdFma = HWY_NATIVE_FMA != 0;
 
-template <class D>
+/// Vectors per pack (simd_pack-inl.h): independent dependency chains in flight.
+inline constexpr int kUnroll = 2;
+
+template <class D, int U>
 struct SimdOps {
-    using V = hn::Vec<D>;
+    using V = Pack<D, U>;
     D d;
 
-    HWY_INLINE V k(double x) const { return hn::Set(d, x); }
+    HWY_INLINE V k(double x) const {
+        V r;
+        for (int j = 0; j < U; ++j) r.v[j] = hn::Set(d, x);
+        return r;
+    }
     // Finite <=> x - x == 0 (std::isfinite for every binary64 x).
-    HWY_INLINE auto finite(V x) const { return (x - x) == hn::Zero(d); }
+    HWY_INLINE auto finite(V x) const { return (x - x) == k(0.0); }
     HWY_INLINE V two_sum(V a, V b, V& e) const {
         const V s = a + b, bb = s - a;
         e = (a - (s - bb)) + (b - bb);
@@ -67,7 +75,7 @@ struct SimdOps {
     HWY_INLINE V two_prod(V a, V b, V& e) const {
         const V p = a * b;
         if constexpr (kSimdFma) {
-            e = hn::MulAdd(a, b, hn::Neg(p));
+            e = MulAdd(a, b, Neg(p));
         } else {
             const V split = k(134217729.0);
             const V ca = split * a, cb = split * b;
@@ -78,7 +86,7 @@ struct SimdOps {
         return p;
     }
     HWY_INLINE V fma_or(V a, V b, V c) const {  // q_eval's std::fma or a*b + c
-        if constexpr (kSimdFma) return hn::MulAdd(a, b, c);
+        if constexpr (kSimdFma) return MulAdd(a, b, c);
         else return a * b + c;
     }
     // Acc<F>::add_prod / add (kernel.hpp).
@@ -95,16 +103,18 @@ struct SimdOps {
     }
 };
 
-/// Runs the generic case of the fast kernel on the lanes of one vector: in[j]
-/// points at the lanes' sx, sy, sz, lx, ly, lz, cx, cy, cz, r (j = 0..9);
-/// writes code, flags and N (see the header) at out[0..4].
-template <class D>
+/// Runs the generic case of the fast kernel on the U * Lanes(d) lanes of one
+/// pack: in[j] points at the lanes' sx, sy, sz, lx, ly, lz, cx, cy, cz, r
+/// (j = 0..9); writes code, flags and N (see the header) at out[0..4].
+template <class D, int U>
 HWY_INLINE void fast_lanes(D d, const double* const in[10], double* const out[5]) {
-    using V = hn::Vec<D>;
-    const SimdOps<D> o{d};
-    const V zero = hn::Zero(d), one = o.k(1.0);
+    using V = Pack<D, U>;
+    const SimdOps<D, U> o{d};
+    const std::size_t N = hn::Lanes(d);
+    const V zero = o.k(0.0), one = o.k(1.0);
     V q[10];
-    for (int j = 0; j < 10; ++j) q[j] = hn::LoadU(d, in[j]);
+    for (int j = 0; j < 10; ++j)
+        for (int u = 0; u < U; ++u) q[j].v[u] = hn::LoadU(d, in[j] + u * N);
     const V* S = q;
     const V* L = q + 3;
     const V* C = q + 6;
@@ -112,29 +122,32 @@ HWY_INLINE void fast_lanes(D d, const double* const in[10], double* const out[5]
 
     // --- make_leaves_inline (filters.hpp).
     V s[3], l[3], dl[3];
-    V m = hn::Abs(R), all = R;
+    V m = Abs(R), all = R;
     for (int i = 0; i < 3; ++i) {
         s[i] = S[i] - C[i];
         l[i] = L[i] - C[i];
         dl[i] = S[i] - L[i];
-        m = hn::Max(m, hn::Max(hn::Abs(s[i]), hn::Max(hn::Abs(l[i]), hn::Abs(dl[i]))));  // all finite below
+        m = Max(m, Max(Abs(s[i]), Max(Abs(l[i]), Abs(dl[i]))));  // all finite below
         all = all + ((s[i] + l[i]) + dl[i]);
     }
     // k = exponent(m) + 1 <= 1022 <=> m < 2^1022; f = 2^-k, finv = 2^k from the biased exponent E of m.
-    auto ok = hn::And(o.finite(all), hn::And(m >= o.k(0x1p-1022), m < o.k(0x1p1022)));
+    auto ok = And(o.finite(all), And(m >= o.k(0x1p-1022), m < o.k(0x1p1022)));
     const hn::RebindToUnsigned<D> du;
-    const auto ebits = hn::And(hn::BitCast(du, m), hn::Set(du, 0x7ff0000000000000ull));
-    const V f = hn::BitCast(d, hn::Sub(hn::Set(du, 2045ull << 52), ebits));
-    const V finv = hn::BitCast(d, hn::Add(ebits, hn::Set(du, 1ull << 52)));
+    V f, finv;
+    for (int u = 0; u < U; ++u) {
+        const auto ebits = hn::And(hn::BitCast(du, m.v[u]), hn::Set(du, 0x7ff0000000000000ull));
+        f.v[u] = hn::BitCast(d, hn::Sub(hn::Set(du, 2045ull << 52), ebits));
+        finv.v[u] = hn::BitCast(d, hn::Add(ebits, hn::Set(du, 1ull << 52)));
+    }
     for (int i = 0; i < 3; ++i) {
         const V a = s[i] * f, b = l[i] * f, c = dl[i] * f;
-        ok = hn::And(ok, hn::And(a * finv == s[i], hn::And(b * finv == l[i], c * finv == dl[i])));
+        ok = And(ok, And(a * finv == s[i], And(b * finv == l[i], c * finv == dl[i])));
         s[i] = a;
         l[i] = b;
         dl[i] = c;
     }
     const V r = R * f;
-    ok = hn::And(ok, r * finv == R);
+    ok = And(ok, r * finv == R);
 
     // --- filter_static's predicates, then decide_classification.
     const V rr = r * r;
@@ -154,84 +167,87 @@ HWY_INLINE void fast_lanes(D d, const double* const in[10], double* const out[5]
     const V pole = bb * ((bb + bb) - rr) - kl * rr;
     constexpr AllConstants K = filter_constants;
     auto pos = [&](V v, FilterConstants c) { return v > o.k(c.stat); };
-    auto neg = [&](V v, FilterConstants c) { return hn::Neg(v) > o.k(c.stat); };
+    auto neg = [&](V v, FilterConstants c) { return Neg(v) > o.k(c.stat); };
     const auto ar_p = pos(a_r2, K.a_r2), ar_n = neg(a_r2, K.a_r2);
     const auto kr_p = pos(k_r2, K.k_r2), kr_n = neg(k_r2, K.k_r2);
     const V cst = o.k(K.cross.stat);
-    const auto cross_nz = hn::Or(hn::Abs(cr[0]) > cst, hn::Or(hn::Abs(cr[1]) > cst, hn::Abs(cr[2]) > cst));
-    const auto s_is_l = hn::And(S[0] == L[0], hn::And(S[1] == L[1], S[2] == L[2]));
-    const auto base = hn::And(hn::AndNot(s_is_l, R > zero),
-                              hn::And(hn::Or(ar_p, ar_n), hn::And(hn::Or(kr_p, kr_n), cross_nz)));
-    const auto invalid = hn::Or(kr_n, ar_n);
+    const auto cross_nz = Or(Abs(cr[0]) > cst, Or(Abs(cr[1]) > cst, Abs(cr[2]) > cst));
+    const auto s_is_l = And(S[0] == L[0], And(S[1] == L[1], S[2] == L[2]));
+    const auto base = And(AndNot(s_is_l, R > zero),
+                              And(Or(ar_p, ar_n), And(Or(kr_p, kr_n), cross_nz)));
+    const auto invalid = Or(kr_n, ar_n);
     const auto g_p = pos(g, K.g), g_n = neg(g, K.g);
-    const auto shadow = hn::And(g_n, hn::And(pos(a_b, K.a_b), neg(b_k, K.b_k)));
-    const auto pole_excl = hn::Or(pos(bb, K.b), hn::Or(pos(pole, K.pole), neg(pole, K.pole)));
-    const auto refl = hn::And(hn::Or(g_p, hn::And(g_n, hn::Or(neg(a_b, K.a_b), pos(b_k, K.b_k)))), pole_excl);
-    const auto decided = hn::And(ok, hn::And(base, hn::Or(invalid, hn::Or(shadow, refl))));
-    const V status = hn::IfThenElse(invalid, o.k(2.0), hn::IfThenElse(shadow, one, zero));
-    V code = hn::IfThenElseZero(decided, status + one);
-    const V flags = hn::IfThenElseZero(kr_n, one) + hn::IfThenElseZero(ar_n, o.k(2.0));
-    auto go = hn::And(decided, status == zero);  // reflects, flags 0: the generic case
+    const auto shadow = And(g_n, And(pos(a_b, K.a_b), neg(b_k, K.b_k)));
+    const auto pole_excl = Or(pos(bb, K.b), Or(pos(pole, K.pole), neg(pole, K.pole)));
+    const auto refl = And(Or(g_p, And(g_n, Or(neg(a_b, K.a_b), pos(b_k, K.b_k)))), pole_excl);
+    const auto decided = And(ok, And(base, Or(invalid, Or(shadow, refl))));
+    const V status = Select(invalid, o.k(2.0), Select(shadow, one, zero));
+    V code = SelectZero(decided, status + one);
+    const V flags = SelectZero(kr_n, one) + SelectZero(ar_n, o.k(2.0));
+    auto go = And(decided, status == zero);  // reflects, flags 0: the generic case
     V n[3] = {zero, zero, zero};
     auto finish = [&](auto good) {
-        code = hn::IfThenElse(hn::AndNot(good, hn::And(decided, status == zero)), zero, code);  // reflects: good only
-        for (int i = 0; i < 3; ++i) n[i] = hn::IfThenElseZero(good, n[i]);
-        hn::StoreU(code, d, out[0]);
-        hn::StoreU(hn::IfThenElseZero(decided, flags), d, out[1]);
-        for (int i = 0; i < 3; ++i) hn::StoreU(n[i], d, out[2 + i]);
+        code = Select(AndNot(good, And(decided, status == zero)), zero, code);  // reflects: good only
+        for (int i = 0; i < 3; ++i) n[i] = SelectZero(good, n[i]);
+        const V fl = SelectZero(decided, flags);
+        for (int u = 0; u < U; ++u) {
+            hn::StoreU(code.v[u], d, out[0] + u * N);
+            hn::StoreU(fl.v[u], d, out[1] + u * N);
+            for (int i = 0; i < 3; ++i) hn::StoreU(n[i].v[u], d, out[2 + i] + u * N);
+        }
     };
-    if (hn::AllFalse(d, go)) return finish(go);
+    if (None(go)) return finish(go);
 
     // --- plane_of (kernel.hpp).
     const V ir2 = one / rr;
     const V am1 = a_r2 * ir2, cm1 = k_r2 * ir2, pb = bb * ir2;
     const V kk2 = (((cr[0] * cr[0] + cr[1] * cr[1]) + cr[2] * cr[2]) * ir2) * ir2;
-    const V sigma = hn::Sqrt(one + am1), sp1 = sigma + one, sm1 = am1 / sp1, isig = one / sigma;
-    const V l1 = pb * isig, l2 = hn::Sqrt(kk2) * isig, cc = one + cm1, lnorm = hn::Sqrt(cc);
+    const V sigma = Sqrt(one + am1), sp1 = sigma + one, sm1 = am1 / sp1, isig = one / sigma;
+    const V l1 = pb * isig, l2 = Sqrt(kk2) * isig, cc = one + cm1, lnorm = Sqrt(cc);
     const V two = o.k(2.0);
     const V q0 = l2 * sm1, q1 = o.k(-2.0) * ((two * pb - l1) - sigma), q2 = (o.k(-6.0) * sigma) * l2;
     const V q3 = two * ((two * pb + l1) + sigma), q4 = l2 * sp1;
-    go = hn::And(go, hn::And(l2 > zero, o.finite((q1 + q3) + q4)));
-    if (hn::AllFalse(d, go)) return finish(go);
-    const V tl = hn::IfThenElse(l1 >= zero, l2 / (lnorm + l1), (lnorm - l1) / l2);
+    go = And(go, And(l2 > zero, o.finite((q1 + q3) + q4)));
+    if (None(go)) return finish(go);
+    const V tl = Select(l1 >= zero, l2 / (lnorm + l1), (lnorm - l1) / l2);
 
     // --- plane_halley.
     const V ws = sm1 * isig, wl = cm1 / ((lnorm + one) * lnorm), rho = ws / (ws + wl);
-    V t = (rho * tl) / (one + (one - rho) * (hn::Sqrt(one + tl * tl) - one));
-    t = hn::IfThenElse(t < o.k(0.999), t, o.k(0.999));
+    V t = (rho * tl) / (one + (one - rho) * (Sqrt(one + tl * tl) - one));
+    t = Select(t < o.k(0.999), t, o.k(0.999));
     const V c12 = o.k(12.0) * q4, c6 = o.k(6.0) * q3, c2 = two * q2, c4 = o.k(4.0) * q4, c3 = o.k(3.0) * q3;
     auto active = go;
-    auto conv = hn::And(go, zero > one);  // all false
-    for (int it = 0; it < 8 && !hn::AllFalse(d, active); ++it) {
+    auto conv = And(go, zero > one);  // all false
+    for (int it = 0; it < 8 && !None(active); ++it) {
         const V d2q = o.fma_or(o.fma_or(c12, t, c6), t, c2);
         const V dq = o.fma_or(o.fma_or(o.fma_or(c4, t, c3), t, c2), t, q1);
         const V qv = o.fma_or(o.fma_or(o.fma_or(o.fma_or(q4, t, q3), t, q2), t, q1), t, q0);
-        active = hn::And(active, dq < zero);
+        active = And(active, dq < zero);
         const V step = ((two * qv) * dq) / ((two * dq) * dq - qv * d2q);
-        t = hn::IfThenElse(active, t - step, t);
-        active = hn::And(active, hn::And(t >= zero, t < one));
-        const auto done = hn::And(active, hn::Abs(step) <= o.k(0x1p-17) * t + o.k(0x1p-200));
-        conv = hn::Or(conv, done);
-        active = hn::AndNot(done, active);
+        t = Select(active, t - step, t);
+        active = And(active, And(t >= zero, t < one));
+        const auto done = And(active, Abs(step) <= o.k(0x1p-17) * t + o.k(0x1p-200));
+        conv = Or(conv, done);
+        active = AndNot(done, active);
     }
     const V t2 = t * t;
     const auto vis_s = t2 * sp1 <= sm1 * o.k(1 + 0x1p-30);
     const V nl = (l1 * (one - t2) + (two * l2) * t) - (one + t2);
-    const V nl_scale = (hn::Abs(l1) * (one + t2) + (two * l2) * t) + (one + t2);
+    const V nl_scale = (Abs(l1) * (one + t2) + (two * l2) * t) + (one + t2);
     const auto vis_l = nl >= o.k(-0x1p-40) * nl_scale;
-    go = hn::And(conv, hn::And(vis_s, hn::And(vis_l, hn::And(t >= zero, t <= tl * o.k(1 + 0x1p-40)))));
+    go = And(conv, And(vis_s, And(vis_l, And(t >= zero, t <= tl * o.k(1 + 0x1p-40)))));
     // plane_to_xy.
     const V dt = one + t2, n1 = (one - t2) / dt;
     V y0 = (two * t) / (dt * l2);
     V x0 = (n1 - y0 * l1) / sigma;
-    go = hn::And(go, hn::And(x0 > zero, y0 >= zero));
-    if (hn::AllFalse(d, go)) return finish(go);
+    go = And(go, And(x0 > zero, y0 >= zero));
+    if (None(go)) return finish(go);
 
     // --- exact_diffs (down = f) and refine_xy(e, fv, x0, y0, 6, 2^-20).
     V sh[3], sl[3], lh[3], ll[3], ec[3];
     for (int i = 0; i < 3; ++i) {
         V e1, e2;
-        const V a = o.two_sum(S[i], hn::Neg(C[i]), e1), b = o.two_sum(L[i], hn::Neg(C[i]), e2);
+        const V a = o.two_sum(S[i], Neg(C[i]), e1), b = o.two_sum(L[i], Neg(C[i]), e2);
         sh[i] = a * f;
         sl[i] = e1 * f;
         lh[i] = b * f;
@@ -242,9 +258,9 @@ HWY_INLINE void fast_lanes(D d, const double* const in[10], double* const out[5]
     const V r2 = o.two_prod(r, r, r2l);
     const V kq = k_r2 + r2;
     V xh = zero, yh = zero, nh2[3] = {zero, zero, zero}, nl2[3] = {zero, zero, zero};
-    auto converged = hn::And(go, zero > one);
+    auto converged = And(go, zero > one);
     active = go;
-    for (int step = 0; step < 6 && !hn::AllFalse(d, active); ++step) {
+    for (int step = 0; step < 6 && !None(active); ++step) {
         V nh[3], nlo[3];
         V nnh = zero, nnl = zero, nlh = zero, nll = zero, ns = zero;
         for (int i = 0; i < 3; ++i) {
@@ -258,13 +274,13 @@ HWY_INLINE void fast_lanes(D d, const double* const in[10], double* const out[5]
             nll = nll + (nh[i] * ll[i] + nlo[i] * lh[i]);
             ns = ns + nh[i] * sh[i];
         }
-        o.acc_prod(nnh, nnl, hn::Neg(r), r);
+        o.acc_prod(nnh, nnl, Neg(r), r);
         V f2h = zero, f2l = zero;
         o.acc_prod(f2h, f2l, two * y0, nlh);
         f2l = f2l + (two * y0) * nll;
         o.acc_prod(f2h, f2l, r2, x0);
-        o.acc_prod(f2h, f2l, r2, hn::Neg(y0));
-        o.acc_add(f2h, f2l, hn::Neg(r2));
+        o.acc_prod(f2h, f2l, r2, Neg(y0));
+        o.acc_add(f2h, f2l, Neg(r2));
         f2l = f2l + r2l * ((x0 - y0) - one);
         const V j11 = two * ns, j12 = two * (nlh + nll);
         const V j21 = (two * bb) * y0 + r2, j22 = ((two * bb) * x0 + (o.k(4.0) * kq) * y0) - r2;
@@ -278,7 +294,7 @@ HWY_INLINE void fast_lanes(D d, const double* const in[10], double* const out[5]
             const V lo = nlo[i] + (dx * sh[i] + dy * lh[i]);
             en[i] = o.two_sum(nh[i], lo, enl[i]);
         }
-        const V size = hn::Abs(x0) + hn::Abs(y0), corr = hn::Abs(dx) + hn::Abs(dy);
+        const V size = Abs(x0) + Abs(y0), corr = Abs(dx) + Abs(dy);
         const V last = corr / size;
         V dn2 = zero, dnl = zero;
         for (int i = 0; i < 3; ++i) {
@@ -287,32 +303,32 @@ HWY_INLINE void fast_lanes(D d, const double* const in[10], double* const out[5]
             dnl = dnl + dn * lh[i];
         }
         const V qq1 = dn2, qq2 = (two * dy) * dnl;
-        const V y11 = j22 / det, y12 = hn::Neg(j12) / det, y21 = hn::Neg(j21) / det, y22 = j11 / det;
-        const V ex = hn::Abs(y11 * qq1 + y12 * qq2), ey = hn::Abs(y21 * qq1 + y22 * qq2);
-        const V feps = o.k(0x1p-100) * ((hn::Abs(nnh) + r2 * (o.k(4.0) + size)) + two * hn::Abs(y0 * nlh));
-        const V fx = (hn::Abs(y11) + hn::Abs(y12)) * feps, fy = (hn::Abs(y21) + hn::Abs(y22)) * feps;
+        const V y11 = j22 / det, y12 = Neg(j12) / det, y21 = Neg(j21) / det, y22 = j11 / det;
+        const V ex = Abs(y11 * qq1 + y12 * qq2), ey = Abs(y21 * qq1 + y22 * qq2);
+        const V feps = o.k(0x1p-100) * ((Abs(nnh) + r2 * (o.k(4.0) + size)) + two * Abs(y0 * nlh));
+        const V fx = (Abs(y11) + Abs(y12)) * feps, fy = (Abs(y21) + Abs(y22)) * feps;
         V smax = zero, lmax = zero;
         for (int i = 0; i < 3; ++i) {
-            smax = hn::Max(smax, hn::Abs(sh[i]));  // finite: the same as the scalar ?:
-            lmax = hn::Max(lmax, hn::Abs(lh[i]));
+            smax = Max(smax, Abs(sh[i]));  // finite: the same as the scalar ?:
+            lmax = Max(lmax, Abs(lh[i]));
         }
-        const V nscale = hn::Abs(x0) * smax + hn::Abs(y0) * lmax;
+        const V nscale = Abs(x0) * smax + Abs(y0) * lmax;
         auto okc = last <= o.k(0x1p-20);
         for (int i = 0; i < 3; ++i) {
-            const V err = (ex + fx) * hn::Abs(sh[i]) + (ey + fy) * hn::Abs(lh[i]);
-            okc = hn::And(okc, err <= o.k(0x1p-62) * hn::Abs(ec[i] + en[i]) + o.k(0x1p-100) * nscale);
+            const V err = (ex + fx) * Abs(sh[i]) + (ey + fy) * Abs(lh[i]);
+            okc = And(okc, err <= o.k(0x1p-62) * Abs(ec[i] + en[i]) + o.k(0x1p-100) * nscale);
         }
         // The lanes still iterating take this step's values (the scalar out.* of this step).
-        xh = hn::IfThenElse(active, exh, xh);
-        yh = hn::IfThenElse(active, eyh, yh);
+        xh = Select(active, exh, xh);
+        yh = Select(active, eyh, yh);
         for (int i = 0; i < 3; ++i) {
-            nh2[i] = hn::IfThenElse(active, en[i], nh2[i]);
-            nl2[i] = hn::IfThenElse(active, enl[i], nl2[i]);
+            nh2[i] = Select(active, en[i], nh2[i]);
+            nl2[i] = Select(active, enl[i], nl2[i]);
         }
-        converged = hn::Or(converged, hn::And(active, okc));
-        active = hn::AndNot(hn::Or(okc, hn::Not(last > o.k(0x1p-100))), active);
-        x0 = hn::IfThenElse(active, exh, x0);
-        y0 = hn::IfThenElse(active, eyh, y0);
+        converged = Or(converged, And(active, okc));
+        active = AndNot(Or(okc, Not(last > o.k(0x1p-100))), active);
+        x0 = Select(active, exh, x0);
+        y0 = Select(active, eyh, y0);
     }
 
     // --- N = dd_round(dd_add_d(dd_scale(n, up), c)); finite3, converged, selection_holds (fast.cpp).
@@ -324,38 +340,38 @@ HWY_INLINE void fast_lanes(D d, const double* const in[10], double* const out[5]
         const V v = lo + e;
         const V rh = o.fast_two_sum(sm, v, v2);
         n[i] = rh + v2;
-        good = hn::And(good, o.finite(n[i]));
+        good = And(good, o.finite(n[i]));
     }
     const V A = a_r2 + rr, Kq = k_r2 + rr;
     const V nss = (xh * A + yh * bb) - rr, nll2 = (xh * bb + yh * Kq) - rr;
-    const V scale = (hn::Abs(xh) * A + hn::Abs(yh) * (hn::Abs(bb) + Kq)) + rr;
+    const V scale = (Abs(xh) * A + Abs(yh) * (Abs(bb) + Kq)) + rr;
     const V slack = o.k(-0x1p-30) * scale;
-    good = hn::And(good, hn::And(hn::And(xh > zero, yh >= zero), hn::And(nss >= slack, nll2 >= slack)));
+    good = And(good, And(And(xh > zero, yh >= zero), And(nss >= slack, nll2 >= slack)));
     finish(good);
 }
 
 /// fast_lanes over queries [0, n) of the arrays in[0..9] (out[0..4] likewise);
-/// a last partial vector is run on copies padded with its last query.
+/// a last partial pack is run on copies padded with its last query.
 HWY_NOINLINE void FastBlock(const double* const* in, std::size_t n, double* const* out) {
     const hn::ScalableTag<double> d;
-    const std::size_t N = hn::Lanes(d);
+    const std::size_t N = hn::Lanes(d) * kUnroll;
     const double* pin[10];
     double* pout[5];
     std::size_t i = 0;
     for (; i + N <= n; i += N) {
         for (int j = 0; j < 10; ++j) pin[j] = in[j] + i;
         for (int j = 0; j < 5; ++j) pout[j] = out[j] + i;
-        fast_lanes(d, pin, pout);
+        fast_lanes<decltype(d), kUnroll>(d, pin, pout);
     }
     if (i == n) return;
-    constexpr std::size_t kMax = HWY_MAX_BYTES / sizeof(double);
+    constexpr std::size_t kMax = HWY_MAX_BYTES / sizeof(double) * kUnroll;
     double bin[10][kMax], bout[5][kMax];
     for (int j = 0; j < 10; ++j) {
         for (std::size_t k = 0; k < N; ++k) bin[j][k] = in[j][i + k < n ? i + k : n - 1];
         pin[j] = bin[j];
     }
     for (int j = 0; j < 5; ++j) pout[j] = bout[j];
-    fast_lanes(d, pin, pout);
+    fast_lanes<decltype(d), kUnroll>(d, pin, pout);
     for (int j = 0; j < 5; ++j)
         for (std::size_t k = 0; i + k < n; ++k) out[j][i + k] = bout[j][k];
 }

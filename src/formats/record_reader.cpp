@@ -25,6 +25,7 @@
 #include <emmintrin.h>
 #endif
 #include <memory>
+#include <new>
 #include <istream>
 #include <sstream>
 
@@ -98,6 +99,17 @@ bool header_views(const std::string_view* fields, std::size_t count) noexcept {
 
 namespace {
 
+// Makes `n` the Number of the binary64 value v, as n = Number(v) does,
+// without the temporary and the move of its (empty) rational text: the old
+// value is destroyed and the new one constructed in its place (a Number has
+// no const or reference member, so the name n then denotes the new object,
+// [basic.life]/8; both steps are noexcept).  Called once per field of every
+// record: the move assignment was ~40 instructions a field.
+inline void set_double(Number& n, double v) noexcept {
+    n.~Number();
+    ::new (static_cast<void*>(&n)) Number(v);
+}
+
 // Builds the record from the kept fields and the total field count.
 void make_record(const std::string_view* fields, std::size_t count, std::uint64_t line, NumberMode mode,
                  Record& rec) {
@@ -115,15 +127,13 @@ void make_record(const std::string_view* fields, std::size_t count, std::uint64_
     std::size_t k = 0;
     while (k < count && core::read_binary64(fields[k], mode, d[k])) ++k;
     if (k == count) {
-        rec.query.s = {Number(d[0]), Number(d[1]), Number(d[2])};
-        rec.query.l = {Number(d[3]), Number(d[4]), Number(d[5])};
-        if (count == 10) {
-            rec.query.center = {Number(d[6]), Number(d[7]), Number(d[8])};
-            rec.query.radius = Number(d[9]);
-        } else {
-            rec.query.center = {Number(0.0), Number(0.0), Number(0.0)};
-            rec.query.radius = Number(1.0);
+        Query& q = rec.query;
+        for (int i = 0; i < 3; ++i) {
+            set_double(q.s[i], d[i]);
+            set_double(q.l[i], d[3 + i]);
+            set_double(q.center[i], count == 10 ? d[6 + i] : 0.0);
         }
+        set_double(q.radius, count == 10 ? d[9] : 1.0);
         rec.ok = true;
         return;
     }

@@ -7,9 +7,10 @@
 // on A = B = C3 = R they are exactly the sphere's.  Plain value types only.
 // Errors: a NaN or infinite input throws std::invalid_argument naming the
 // field ("input sx is NaN ..."), bits outside [1, max_bits] throws
-// std::invalid_argument; an N whose rounding the solver could not decide
-// within its precision cap (docs/ellipsoid.md, "Undecided") throws
-// std::runtime_error whose message starts "undecided: " — never a guess.
+// std::invalid_argument.  An N whose rounding (or certificate) the solver could
+// not decide within its precision cap (docs/ellipsoid.md, "Undecided") is a
+// Result with the exact status and flags plus Flag::undecided, N = NaN and no
+// enclosure — never a guess.
 #pragma once
 
 #include <array>
@@ -65,8 +66,9 @@ Result solve_ellipsoid(const EllipsoidQuery& q, Path path, const SolveOptions& o
 /// The fast path: exact classification (the filter's interval predicates, else
 /// GMP), N approximated by Newton's method on the KKT system in double with a
 /// last step in double-double (docs/ellipsoid.md §7); no enclosure.  Any exact
-/// inputs are accepted.  N is never NaN for a reflecting query: when the double
-/// iteration does not converge, the certified N is returned.
+/// inputs are accepted.  N is never NaN for a reflecting query unless the flag
+/// undecided is set: when the double iteration does not converge, the certified
+/// N is returned (or NaN with Flag::undecided, as the certified path).
 FastResult solve_ellipsoid_fast(const EllipsoidQuery& q);
 
 /// Quantities GNSS users need, derived from a reflecting Result (docs/ellipsoid.md,

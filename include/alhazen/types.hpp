@@ -179,6 +179,10 @@ enum class Flag : std::uint16_t {
     grazing = 1u << 7,             ///< S on the shadow boundary; N is the tangency point
     pole = 1u << 8,                ///< seed eq. (11) is 0/0 at the solution root
     multiple_root = 1u << 9,       ///< the solution is a repeated root of r(y)
+    /// Ellipsoid only (docs/ellipsoid.md §6): the status and the other flags are exact, but N's
+    /// rounding (or the certificate) was not decided within the precision cap: n is NaN and no
+    /// enclosure is given, never a guess.  The sphere solver never sets it.
+    undecided = 1u << 10,
 };
 
 /// A set of Flag values.
@@ -192,10 +196,10 @@ struct Flags {
 };
 
 /// Every flag, in the canonical output order.
-inline constexpr std::array<Flag, 10> all_flags = {
+inline constexpr std::array<Flag, 11> all_flags = {
     Flag::light_not_outside, Flag::receiver_inside, Flag::bad_radius, Flag::receiver_on_sphere,
     Flag::receiver_at_light, Flag::parallel, Flag::antiparallel, Flag::grazing,
-    Flag::pole, Flag::multiple_root};
+    Flag::pole, Flag::multiple_root, Flag::undecided};
 
 /// Returns the documented name of `s` ("reflects", "shadowed", "invalid").
 const char* to_string(Status s) noexcept;

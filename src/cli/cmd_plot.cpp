@@ -230,7 +230,7 @@ int run_plot(int argc, char** argv) {
         return 0;
     } catch (const std::invalid_argument& e) {
         return app.fail(e.what(), exit_usage);
-    } catch (const std::runtime_error& e) {  // the ellipsoid solver's "undecided: ..." (docs/ellipsoid.md §6)
+    } catch (const std::runtime_error& e) {  // a solver failure (resources): exit 1 naming it
         return app.fail(e.what(), exit_failure);
     }
 }

@@ -120,6 +120,7 @@ const char* to_string(Flag f) noexcept {
         case Flag::grazing: return "grazing";
         case Flag::pole: return "pole";
         case Flag::multiple_root: return "multiple_root";
+        case Flag::undecided: return "undecided";
     }
     return "unknown";
 }

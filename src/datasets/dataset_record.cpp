@@ -259,6 +259,11 @@ bool record_from(const R& obj, DatasetRecord& out, std::string& error, bool want
     for (std::size_t i = 0; i < fl.size(); ++i)
         if (!add_flag(fl.item(i).text(), out.classification.flags, error)) return false;
     if (out.classification.status != Status::reflects) return true;
+    if (out.classification.flags.has(Flag::undecided)) {  // no certified N (docs/ellipsoid.md §6): skipped like an error
+        out.error = true;
+        out.message = "undecided: the record has no certified N (docs/ellipsoid.md, \"Undecided\")";
+        return true;
+    }
     if (!json_vec(o, k_n, "n", out.n, error)) return false;
     if (const R enc = o.find(k_enclosure)) {
         bool ok = enc.is_array() && enc.size() == 3;

@@ -13,8 +13,9 @@
 //      give N_i = C_i).  The exact sign of N_i - t (asked by the rounder only
 //      when t, a rounding boundary or 0, lies in the enclosure) is decided by
 //      enclosures of increasing precision; past the precision cap
-//      (max(2 bits, 2048) + 64) the solve throws "undecided: ..." (§6): the
-//      one documented outcome where no N is returned — never a guess.
+//      (max(2 bits, 2048) + 64) the result gets the flag `undecided` with the
+//      exact status and flags, N = NaN and no enclosure (§6): the one
+//      documented outcome where no N is returned — never a guess.
 //   That is Path::exact.  Path::certified first runs the floating-point filter
 //   (ell_filter.hpp, docs/ellipsoid.md §9): interval classification, double /
 //   double-double approximation, Krawczyk's test in double-double intervals,
@@ -161,6 +162,11 @@ struct Candidate {
     }
 };
 
+// Thrown by the oracle past the precision cap; solve_mpfr turns it into the flag `undecided`.
+struct Undecided : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
 class Oracle final : public core::CoordinateOracle {
 public:
     Oracle(const ExactSetup& st, Certifier& c, int i, long cap, Candidate& cand)
@@ -175,7 +181,7 @@ public:
     void enclose(long prec, mpfr_t lo, mpfr_t hi) override {
         long p = prec;
         while (!c_.certify(p)) {
-            if (p > cap_) throw std::runtime_error(undecided("the certificate failed"));
+            if (p > cap_) throw Undecided(undecided("the certificate failed"));
             p *= 2;
         }
         c_.get(i_, lo, hi);
@@ -198,7 +204,7 @@ public:
                 cand_.attempt(st_, c_);
                 if (cand_.ok) return cmp(cand_.n[i_], t) < 0 ? -1 : cmp(cand_.n[i_], t) > 0 ? 1 : 0;
             }
-            if (p > cap_) throw std::runtime_error(undecided("N_" + std::string(1, "xyz"[i_]) + " - " +
+            if (p > cap_) throw Undecided(undecided("N_" + std::string(1, "xyz"[i_]) + " - " +
                                                              core::rational_text(t) + " has no certified sign"));
             p *= 2;
         }
@@ -232,12 +238,21 @@ void round_certified(const ExactSetup& st, Certifier& cert, const SolveOptions& 
     const long cap = std::max(2L * opt.bits, 2048L) + 64;
     bool all_exact = true;
     Candidate cand;
-    for (int i = 0; i < 3; ++i) {
-        Oracle o(st, cert, i, cap, cand);
-        const core::RoundedCoordinate rc = core::round_coordinate(o, opt.bits, opt.want_enclosure);
-        r.n[i] = rc.n;
-        if (opt.want_enclosure) r.enclosure[i] = rc.enclosure;
-        all_exact = all_exact && rc.exact;
+    try {
+        for (int i = 0; i < 3; ++i) {
+            Oracle o(st, cert, i, cap, cand);
+            const core::RoundedCoordinate rc = core::round_coordinate(o, opt.bits, opt.want_enclosure);
+            r.n[i] = rc.n;
+            if (opt.want_enclosure) r.enclosure[i] = rc.enclosure;
+            all_exact = all_exact && rc.exact;
+        }
+    } catch (const Undecided&) {  // §6: the exact status and flags, no N, never a guess
+        r.classification.flags.set(Flag::undecided);
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        r.n = {nan, nan, nan};
+        r.enclosure = {};
+        r.n_exact = false;
+        return r;
     }
     r.n_exact = all_exact;
     if (cand.ok) {  // N is the rational point cand.n exactly (Lemma E5): report it as such
@@ -422,10 +437,12 @@ FastResult solve_ellipsoid_fast(const EllipsoidQuery& q) {
     r = solve_fast_exact(q);
     if (r.classification.status == Status::reflects && !(std::isfinite(r.n[0]) && std::isfinite(r.n[1]) && std::isfinite(r.n[2]))) {
         // Never NaN for a reflecting query: the double iteration did not converge, so the
-        // certified N (correctly rounded) is the answer.
+        // certified N (correctly rounded) is the answer -- NaN only with the flag undecided (§6).
         SolveOptions o;
         o.want_enclosure = false;
-        r.n = solve_mpfr(q, o).n;
+        const Result c = solve_mpfr(q, o);
+        r.n = c.n;
+        if (c.classification.flags.has(Flag::undecided)) r.classification.flags.set(Flag::undecided);
     }
     return r;
 }

@@ -145,7 +145,7 @@ void append_result_fields(JsonObject& o, const Result& r, bool with_enclosure) {
     if (r.classification.status != Status::reflects) return;
     o.add_string_array("n", {hex_double(r.n[0]), hex_double(r.n[1]), hex_double(r.n[2])});
     o.add_string_array("n_decimal", {shortest_decimal(r.n[0]), shortest_decimal(r.n[1]), shortest_decimal(r.n[2])});
-    if (with_enclosure) {
+    if (with_enclosure && !r.classification.flags.has(Flag::undecided)) {  // undecided: no enclosure
         std::string enc = "[";
         for (int i = 0; i < 3; ++i) {
             if (i) enc.push_back(',');

@@ -324,4 +324,17 @@ BOOST_AUTO_TEST_CASE(formats_and_bad_records) {
     bad("\"axes\":", "\"radius\":\"0x1p+0\",\"axes\":", "field 'radius' in a schema-2 (ellipsoid) record");
     bad("\"axes\":", "\"saxes\":", "field 'axes' missing");
     bad("\"schema\":2", "\"schema\":3", "unsupported schema version 3");
+    // An undecided record (docs/ellipsoid.md §6: no certified N) reads as a record without an
+    // answer, which verify skips like an error record.
+    std::string und;
+    for (const auto& l : lines)
+        if (l.find("\"status\":\"reflects\",\"flags\":[]") != std::string::npos) und = l;
+    BOOST_REQUIRE(!und.empty());
+    const auto at = und.find("\"flags\":[]");
+    und.replace(at, 10, "\"flags\":[\"undecided\"]");
+    const auto n0 = und.find("\"n\":["), n1 = und.find("]", n0);
+    und.replace(n0, n1 + 1 - n0, "\"n\":[\"NaN\",\"NaN\",\"NaN\"]");
+    BOOST_TEST(parse_record_jsonl(und, rec, err), err);
+    BOOST_TEST(rec.error);
+    BOOST_TEST(has(rec.message, "undecided"));
 }

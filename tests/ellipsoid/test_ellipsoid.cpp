@@ -87,16 +87,18 @@ BOOST_AUTO_TEST_CASE(sphere_families_identical) {
                 BOOST_TEST(int(cs.status) == int(ce.status));
                 BOOST_TEST(cs.flags.bits == ce.flags.bits);
                 const Result rs = solve(q, Path::certified);
-                Result re;
-                try {
-                    re = solve_ellipsoid(e, Path::certified);
-                } catch (const std::runtime_error& ex) {
+                const Result re = solve_ellipsoid(e, Path::certified);
+                if (re.classification.flags.has(Flag::undecided)) {
                     // The documented "undecided" outcome (docs/ellipsoid.md §6): allowed only on the
-                    // families built a few ulps from the grazing boundary, counted and printed.
+                    // families built a few ulps from the grazing boundary, counted and printed; the
+                    // status and the other flags are still exact, N is NaN.
                     const std::string fam = datasets::family_name(f);
                     const bool near_grazing = fam == "shadow_boundary_near" || fam == "on_sphere_near";
-                    BOOST_TEST(near_grazing, "solve_ellipsoid threw: " << ex.what());
-                    BOOST_TEST(std::string(ex.what()).rfind("undecided: ", 0) == 0);
+                    BOOST_TEST(near_grazing, "undecided");
+                    BOOST_TEST(int(rs.classification.status) == int(re.classification.status));
+                    BOOST_TEST((rs.classification.flags.bits | static_cast<std::uint16_t>(Flag::undecided)) ==
+                               re.classification.flags.bits);
+                    BOOST_TEST((std::isnan(re.n[0]) && std::isnan(re.n[1]) && std::isnan(re.n[2])));
                     ++undecided;
                     std::printf("undecided: %s\n", what.c_str());
                     continue;
@@ -324,12 +326,8 @@ void compare_paths(const EllipsoidQuery& e, const std::string& what, int bits, F
         opt.bits = bits;
         CertifiedStats st;
         Result rc, rx;
-        try {
-            rx = solve_ellipsoid(e, Path::exact, opt);
-        } catch (const std::runtime_error& ex) {  // "undecided" (§6): nothing to compare
-            BOOST_TEST(std::string(ex.what()).rfind("undecided: ", 0) == 0);
-            return;
-        }
+        rx = solve_ellipsoid(e, Path::exact, opt);
+        if (rx.classification.flags.has(Flag::undecided)) return;  // §6: no N to compare
         rc = solve_ellipsoid(e, Path::certified, opt, &st);
         ++fc.compared;
         BOOST_TEST(st.queries == 1u);

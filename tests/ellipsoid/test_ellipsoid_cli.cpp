@@ -144,6 +144,23 @@ std::vector<std::string> cells(const std::string& row) {
     return out;
 }
 
+BOOST_AUTO_TEST_CASE(undecided_flag) {
+    // docs/ellipsoid.md §6 (b): the receiver 1e-60 off the tangent line from L to (3,2,1) at
+    // (19/5, 3/5, 0)'s side: Newton's method converges linearly past the precision cap. The
+    // status and flags are exact (the classifier's), N is not reported: NaN, no enclosure.
+    const std::string q = "--S 19/5,0.6000000000000000000000000000000000000000000000000000000000001,0 --L -1/5,13/5,0 "
+                          "--ellipsoid 3,2,1";
+    for (const char* path : {"certified", "exact", "fast"}) {  // fast: its certified fallback
+        Run r = run("solve " + q + " --path " + path);
+        BOOST_TEST(r.code == 0, r.err);
+        BOOST_TEST(has(r.out, "\"status\":\"reflects\",\"flags\":[\"undecided\"],\"n\":[\"NaN\",\"NaN\",\"NaN\"]"), r.out);
+        BOOST_TEST(!has(r.out, "enclosure"));
+    }
+    // verify skips such a dataset record (no certified N): test_ellipsoid_families.cpp.
+    Run c = run("classify " + q);
+    BOOST_TEST(has(c.out, "\"status\":\"reflects\",\"flags\":[]"), c.out);
+}
+
 BOOST_AUTO_TEST_CASE(derived_on_the_sphere_solver_and_in_csv) {
     // Hand-derived on the unit sphere: S = (2,0,0), L = (0,2,0), N = (r, r, 0) with r = sqrt2/2; the
     // normal is N; L - N = (-r, 2 - r, 0), |L - N|^2 = 5 - 2 sqrt2, u.n = (sqrt2 - 1)/|L - N|;

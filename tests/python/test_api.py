@@ -14,6 +14,7 @@ def test_status_and_flag_tables():
     assert alhazen.STATUS == {0: "reflects", 1: "shadowed", 2: "invalid", 255: "error"}
     assert alhazen.FLAGS["light_not_outside"] == 1 and alhazen.FLAGS["multiple_root"] == 512
     assert alhazen.flag_names(768) == ["pole", "multiple_root"]
+    assert alhazen.FLAGS["undecided"] == 1024  # the ellipsoid solver's (docs/ellipsoid.md §6)
     assert alhazen.flag_names(0) == []
     with pytest.raises(ValueError):
         alhazen.flag_names(1 << 12)

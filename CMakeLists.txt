@@ -101,7 +101,8 @@ target_link_libraries(alhazen_core_cgal PRIVATE alhazen_options CGAL::CGAL PkgCo
 target_compile_definitions(alhazen_core_cgal PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK=1)
 set_target_properties(alhazen_core_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-set(ALHAZEN_COMPONENTS core paths formats datasets ellipsoid)
+# In dependency order (the static pkg-config Libs list them reversed): datasets uses ellipsoid.
+set(ALHAZEN_COMPONENTS core paths formats ellipsoid datasets)
 set(ALHAZEN_COMPONENT_TARGETS)
 foreach(comp IN LISTS ALHAZEN_COMPONENTS)
   file(GLOB _srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${comp}/*.cpp)

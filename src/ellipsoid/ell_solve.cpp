@@ -252,7 +252,7 @@ void round_certified(const ExactSetup& st, Certifier& cert, const SolveOptions& 
         r.n = {nan, nan, nan};
         r.enclosure = {};
         r.n_exact = false;
-        return r;
+        return;
     }
     r.n_exact = all_exact;
     if (cand.ok) {  // N is the rational point cand.n exactly (Lemma E5): report it as such
@@ -299,12 +299,8 @@ bool solve_continued(const EllipsoidQuery& q, const DoubleSetup& ds, const KktPo
     if (!cert.certify_from(hi, lo, m.mu, std::ilogb(ds.up) - st.e, opt.bits)) return false;
     Result out;
     out.classification = r.classification;
-    try {
-        round_certified(st, cert, opt, out);
-    } catch (const std::runtime_error& ex) {
-        if (std::string(ex.what()).rfind("undecided: ", 0) == 0) return false;
-        throw;
-    }
+    round_certified(st, cert, opt, out);
+    if (out.classification.flags.has(Flag::undecided)) return false;
     r = out;
     return true;
 }

@@ -136,8 +136,12 @@ set_source_files_properties(${_alhazen_paths_srcs} PROPERTIES COMPILE_OPTIONS -f
 # reorder the system headers and break libstdc++'s #include_next.)
 get_target_property(_hwy_inc hwy::hwy INTERFACE_INCLUDE_DIRECTORIES)
 list(REMOVE_ITEM _hwy_inc ${CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES})
+# ALHAZEN_SIMD_COMPILE_OPTIONS (the sanitizer presets: -O0) are added to that file alone: under
+# ASan+UBSan at -O2 its five Highway targets take ~540 s to compile (at -O0: 7 s).
+set(ALHAZEN_SIMD_COMPILE_OPTIONS "" CACHE STRING "extra compile options for src/paths/simd_fast.cpp")
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/paths/simd_fast.cpp PROPERTIES
-  COMPILE_DEFINITIONS HWY_SHARED_DEFINE INCLUDE_DIRECTORIES "${_hwy_inc}")
+  COMPILE_DEFINITIONS HWY_SHARED_DEFINE INCLUDE_DIRECTORIES "${_hwy_inc}"
+  COMPILE_OPTIONS "-fno-math-errno;${ALHAZEN_SIMD_COMPILE_OPTIONS}")
 target_link_libraries(alhazen_paths PRIVATE $<LINK_ONLY:hwy::hwy>)
 target_link_libraries(alhazen_formats PUBLIC alhazen_core)
 target_link_libraries(alhazen_datasets PUBLIC alhazen_ellipsoid alhazen_paths alhazen_formats alhazen_core)

@@ -47,7 +47,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ManifestInfo info;
     std::string error;
     if (parse_manifest(text, info, error)) {
-        if (info.schema != static_cast<std::uint64_t>(dataset_schema_version)) fail(target, "accepted another schema");
+        if (info.schema != static_cast<std::uint64_t>(dataset_schema_version) &&
+            info.schema != static_cast<std::uint64_t>(ellipsoid_schema_version))
+            fail(target, "accepted another schema");
         if (info.format != "jsonl" && info.format != "csv") fail(target, "accepted another format", info.format);
         if (info.version != 1 && info.version != 2) fail(target, "accepted another manifest version");
         if (info.checksum_algorithm != (info.version == 1 ? "fnv1a64" : "xxh3_64"))

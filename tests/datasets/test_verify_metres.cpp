@@ -1,7 +1,9 @@
 // verify's distance in metres (src/datasets/distance.*; docs/datasets.md, "Metrics"):
 //  - distance_upper / distance_exceeds on hand-derived cases: (3, 4, 0) is exactly 5 away,
 //    (2, 2, 0) is 2 sqrt 2 away, which no double equals (whether RN(2 sqrt 2) is below it is
-//    decided here in GMP rationals), overflow, subnormals, non-finite answers;
+//    decided here in GMP rationals), a Pythagorean triple near 2^52 whose 64-bit upper bound
+//    exceeds the exact distance (so only the rational comparison can say "not farther"),
+//    overflow, subnormals, non-finite answers;
 //  - `verify --max-error-m X` on a WGS84 dataset with answers = the certified N moved by exactly
 //    2 m along x (n_x + 2 is exact for |n_x| < 2^52 * 2^-31: checked in rationals): FAIL at 1 m
 //    and at the double just below 2, PASS at 2 (not above) and 3; moved by (2, 2, 0) m: the
@@ -66,6 +68,20 @@ BOOST_AUTO_TEST_CASE(hand_derived_distances) {
     BOOST_TEST(distance_exceeds(V{2, 2, 0}, o, x) == below);
     BOOST_TEST(distance_upper(V{2, 2, 0}, o) >= x);
     BOOST_TEST(distance_upper(V{2, 2, 0}, o) <= std::nextafter(std::nextafter(x, 4.0), 4.0));
+    // A Pythagorean triple (m^2 - n^2, 2mn, m^2 + n^2), m = 2^26 + 1, n = 2^25 + 3: every side is
+    // an integer below 2^53 (an exact double) and the distance is exactly the hypotenuse; the
+    // squares (~2^105) do not fit the bound's 64 bits, so the bound is above the hypotenuse and
+    // the verdict at X = the hypotenuse must come from the exact comparison.
+    const mpz_class m = (mpz_class(1) << 26) + 1, n = (mpz_class(1) << 25) + 3;
+    const mpz_class leg_a = m * m - n * n, leg_b = 2 * m * n, hyp = m * m + n * n;
+    const bool pythagorean = leg_a * leg_a + leg_b * leg_b == hyp * hyp && hyp < (mpz_class(1) << 53);
+    BOOST_REQUIRE(pythagorean);
+    const V legs{leg_a.get_d(), leg_b.get_d(), 0};
+    const double c = hyp.get_d();
+    const double bound = distance_upper(legs, o);
+    BOOST_TEST(bound > c);  // the case the exact comparison exists for
+    BOOST_TEST(!distance_exceeds(legs, o, c));
+    BOOST_TEST(distance_exceeds(legs, o, std::nextafter(c, 0.0)));
     // Cancellation-free at any scale: 2e300 apart, and beyond binary64 (the bound is +inf).
     BOOST_TEST(distance_upper(V{1e300, 0, 0}, V{-1e300, 0, 0}) >= 2e300);
     BOOST_TEST(std::isinf(distance_upper(V{DBL_MAX, 0, 0}, V{-DBL_MAX, 0, 0})));

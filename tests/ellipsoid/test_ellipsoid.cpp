@@ -26,6 +26,7 @@
 #include "ellipsoid/ell_certify.hpp"
 #include "ellipsoid/ell_filter.hpp"
 #include "ellipsoid/ell_internal.hpp"
+#include "support/ellipsoid_enclosure.hpp"
 #include "support/exact_input.hpp"
 #include "support/mpfr_interval.hpp"
 #include "support/random.hpp"
@@ -359,6 +360,10 @@ void compare_paths(const EllipsoidQuery& e, const std::string& what, int bits, F
             mpq_div_2exp(lim.get_mpq_t(), lim.get_mpq_t(), static_cast<mp_bitcnt_t>(bits));
             BOOST_TEST(w <= lim);
         }
+        // A box from step 6's continuation is also checked against §1 in the suite's own
+        // intervals (on the surface, the reflection law), not only against the MPFR path's box.
+        if (st.continued && !e.l_is_direction)
+            alhazen_test::check_enclosure(e, rc, bits, !rc.classification.flags.has(Flag::grazing));
     }
 }
 

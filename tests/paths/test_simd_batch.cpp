@@ -187,23 +187,30 @@ BOOST_AUTO_TEST_CASE(public_entry_points_equal_solve_fast) {
     for (long i = 0; i < per_family; ++i)
         for (std::size_t f = 0; f < nf; ++f) mixed.push_back(qs[f * static_cast<std::size_t>(per_family) + i]);
     mixed.pop_back();  // not a multiple of any lane count or of the block size
-    Soa s(mixed);
-    solve_fast_soa(s.in(0, mixed.size()), s.out(0));
-    const std::vector<FastResult> b1 = solve_fast_batch(mixed, 1), b2 = solve_fast_batch(mixed, 2);
-    BOOST_TEST_REQUIRE(b1.size() == mixed.size());
-    BOOST_TEST_REQUIRE(b2.size() == mixed.size());
-    std::size_t bad = 0;
-    for (std::size_t i = 0; i < mixed.size(); ++i) {
-        const FastResult e = solve_fast(mixed[i]);
-        const bool ok = equal_answer(s, i, e) && b1[i].classification.status == e.classification.status &&
-                        b1[i].classification.flags == e.classification.flags &&
-                        std::memcmp(b1[i].n.data(), e.n.data(), sizeof e.n) == 0 &&
-                        b2[i].classification.status == e.classification.status &&
-                        b2[i].classification.flags == e.classification.flags &&
-                        std::memcmp(b2[i].n.data(), e.n.data(), sizeof e.n) == 0;
-        if (!ok && ++bad <= 5) BOOST_ERROR("query #" << i << " differs from solve_fast");
+    // Under every target the machine runs: where the kernel's FMA choice is not solve_fast's, the
+    // public entry points must take the scalar loop instead, and still give solve_fast's answers.
+    TargetGuard guard;
+    for (std::int64_t t : paths::simd_targets()) {
+        paths::simd_force_target(t);
+        const std::string name = paths::simd_target_name();
+        Soa s(mixed);
+        solve_fast_soa(s.in(0, mixed.size()), s.out(0));
+        const std::vector<FastResult> b1 = solve_fast_batch(mixed, 1), b2 = solve_fast_batch(mixed, 2);
+        BOOST_TEST_REQUIRE(b1.size() == mixed.size());
+        BOOST_TEST_REQUIRE(b2.size() == mixed.size());
+        std::size_t bad = 0;
+        for (std::size_t i = 0; i < mixed.size(); ++i) {
+            const FastResult e = solve_fast(mixed[i]);
+            const bool ok = equal_answer(s, i, e) && b1[i].classification.status == e.classification.status &&
+                            b1[i].classification.flags == e.classification.flags &&
+                            std::memcmp(b1[i].n.data(), e.n.data(), sizeof e.n) == 0 &&
+                            b2[i].classification.status == e.classification.status &&
+                            b2[i].classification.flags == e.classification.flags &&
+                            std::memcmp(b2[i].n.data(), e.n.data(), sizeof e.n) == 0;
+            if (!ok && ++bad <= 5) BOOST_ERROR(name << ": query #" << i << " differs from solve_fast");
+        }
+        BOOST_TEST(bad == 0u, name);
     }
-    BOOST_TEST(bad == 0u);
 }
 
 BOOST_AUTO_TEST_CASE(empty_batches_touch_nothing) {

@@ -4,8 +4,10 @@
 // solver, certified and fast; (2) on WGS84 with the ellipsoid solver, certified and fast (records
 // that do not reflect on WGS84 are skipped), and prints the median and p90 microseconds per query
 // and the ratios; it also prints the fast path's error against the certified N on WGS84 in ulps
-// (max, and the share within 1 ulp) and in metres.
-// Usage: alhazen_bench_ellipsoid [queries_per_family] [seed]
+// (max, and the share within 1 ulp) and in metres; and (3) the exact paths (the sphere's GMP/CGAL
+// path and the ellipsoid's MPFR path, no floating-point filter) on the first `exact_count`
+// reflecting queries of each family.
+// Usage: alhazen_bench_ellipsoid [queries_per_family] [seed] [exact_count]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -51,6 +53,7 @@ volatile double sink = 0;
 int main(int argc, char** argv) {
     const int count = argc > 1 ? std::atoi(argv[1]) : 300;
     const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 7;
+    const int exact_count = argc > 3 ? std::atoi(argv[3]) : 30;
     Point wgs;
     ellipsoid_datum("wgs84", wgs);
     std::printf("%-14s %6s | %22s %22s %8s | %20s %20s\n", "family", "n", "certified us (med/p90)", "", "ratio",
@@ -59,7 +62,7 @@ int main(int argc, char** argv) {
                 "sphere", "WGS84", "W/S");
     for (datasets::Family f : {datasets::Family::gnss_leo, datasets::Family::gnss_aircraft,
                                datasets::Family::gnss_surface}) {
-        std::vector<double> cs, ce, fs, fe;
+        std::vector<double> cs, ce, fs, fe, xs, xe;
         CertifiedStats st;
         long max_ulps = 0, within1 = 0, cmp = 0, nan = 0;
         double max_m = 0;
@@ -82,6 +85,16 @@ int main(int argc, char** argv) {
             FastResult b = solve_ellipsoid_fast(e);
             double t4 = now_us();
             sink = sink + rs.n[0] + re.n[0] + a.n[0] + b.n[0];
+            if (static_cast<int>(xs.size()) < exact_count) {
+                const double u0 = now_us();
+                Result xa = solve(q, Path::exact);
+                const double u1 = now_us();
+                Result xb = solve_ellipsoid(e, Path::exact);
+                const double u2 = now_us();
+                sink = sink + xa.n[0] + xb.n[0];
+                xs.push_back(u1 - u0);
+                xe.push_back(u2 - u1);
+            }
             cs.push_back(t1 - t0);
             ce.push_back(t2 - t1);
             fs.push_back(t3 - t2);
@@ -105,6 +118,9 @@ int main(int argc, char** argv) {
         std::printf("%-14s %6ld | %5.1f/%5.1f %11s %5.1f/%5.1f %8.1f | %10.2f %10.2f %8.1f\n", datasets::family_name(f),
                     cmp, a.median, a.p90, "", b.median, b.p90, b.median / a.median, c.median, d.median,
                     d.median / c.median);
+        const Stat xa = stat(xs), xb = stat(xe);
+        std::printf("%-14s exact (first %zu): sphere %.1f us, WGS84 %.1f us (median), W/S %.1f\n", "", xs.size(),
+                    xa.median, xb.median, xa.median > 0 ? xb.median / xa.median : 0.0);
         std::printf("%-14s fast WGS84 vs certified: %ld NaN; of the others max %ld ulp, %.1f%% within 1 ulp, max %.3g m\n",
                     "", nan, max_ulps, cmp ? 100.0 * static_cast<double>(within1) / static_cast<double>(cmp) : 0.0, max_m);
         std::printf("%-14s certified WGS84: %llu queries, fallback rate %.3g (%llu to the MPFR path;", "",

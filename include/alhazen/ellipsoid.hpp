@@ -89,4 +89,39 @@ struct DerivedQuantities {
 /// not finite or degenerate (n = L, or n = C).
 DerivedQuantities ellipsoid_derived(const EllipsoidQuery& q, const std::array<double, 3>& n);
 
+/// One derived quantity, certified (docs/ellipsoid.md, "Certified enclosures of the derived
+/// quantities"): an enclosure guaranteed to contain the quantity of the true reflection point N
+/// (not of N's rounding), and the quantity's correctly rounded binary64 value when the enclosure
+/// decides it.
+struct CertifiedValue {
+    Enclosure enclosure;       ///< exact endpoints (hex floats, or "0" for the exact zero)
+    bool rounded_ok = false;   ///< true: `rounded` is the correctly rounded value (to nearest, ties to even)
+    double rounded = 0;        ///< when !rounded_ok: the rounding of the enclosure's midpoint, not certified
+};
+
+/// The certified derived quantities of a reflecting query; the members mean what those of
+/// DerivedQuantities mean.  Each enclosure has width <= 2^-bits in its own unit (degrees, input
+/// units, or none).  lon_deg is an interval of angles modulo 360: when N's box straddles the
+/// antimeridian (N - C in the half-plane x < 0 with y of either sign) its upper end may exceed 180
+/// (a value above 180 stands for that value minus 360).  h is exactly 0 (N is on E).
+struct DerivedEnclosures {
+    int bits = 64;
+    CertifiedValue elevation_deg, excess_delay;
+    std::array<CertifiedValue, 3> normal, reflected;
+    bool geodetic = false;  ///< true when A = B: lat_deg, lon_deg and h are given
+    CertifiedValue lat_deg, lon_deg, h;
+};
+
+/// Returns enclosures guaranteed to contain the derived quantities of q's true reflection point,
+/// each of width <= 2^-bits, with their correctly rounded doubles where the enclosures decide them
+/// (N's enclosure from solve_ellipsoid(q, path) at escalating precision; path certified or exact).
+/// Throws std::invalid_argument when q does not reflect, path is Path::fast or bits is outside
+/// [1, max_bits]; std::runtime_error when N is undecided (Flag::undecided) or the width is not
+/// reached within the precision cap.
+DerivedEnclosures ellipsoid_derived_enclosures(const EllipsoidQuery& q, Path path = Path::certified, int bits = 64);
+
+/// The same for the sphere query q (N's enclosure from solve(q, path); the quantities of the
+/// ellipsoid R, R, R, so lat/lon are those of N - C).
+DerivedEnclosures sphere_derived_enclosures(const Query& q, Path path = Path::certified, int bits = 64);
+
 }  // namespace alhazen

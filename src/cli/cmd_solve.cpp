@@ -14,6 +14,7 @@
 // --S/--L has line 0; after an input read error a regular --output file is
 // not published (exit 2).
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,7 +59,8 @@ const char* const solve_epilog =
 // Parses, solves and formats one chunk (cli/pipeline.hpp).
 class SolveBody : public ChunkBody {
 public:
-    SolveBody(const Options& opt, unsigned threads, bool derived) : opt_(opt), derived_(derived), scratch_(threads) {}
+    SolveBody(const Options& opt, unsigned threads, bool derived, bool derived_enclosure)
+        : opt_(opt), derived_(derived), derived_enclosure_(derived_enclosure), scratch_(threads) {}
 
     void process(Chunk& c, unsigned worker) override {
         Scratch& s = scratch_[worker];
@@ -108,12 +110,21 @@ public:
                 else
                     formats::append_error_json(c.out, r.line, r.error);
                 if (csv && derived_) append_derived_csv_cells(c.out, EllipsoidQuery{}, nullptr);
-            } else if (csv) {
-                formats::append_result_csv_row(c.out, r.line, s.result, with_enclosure);
-                if (derived_) append_derived_csv_cells(c.out, sphere_as_ellipsoid(r.query), &s.result);
+                if (csv && derived_enclosure_) append_derived_enclosure_csv_cells(c.out, std::nullopt);
             } else {
-                formats::append_result_json(c.out, r.line, s.result, with_enclosure);
-                if (derived_) insert_derived_json(c.out, sphere_as_ellipsoid(r.query), s.result);
+                std::optional<DerivedEnclosures> de;
+                if (derived_enclosure_)
+                    de = derived_enclosures_of(sphere_as_ellipsoid(r.query), &r.query, s.result, opt_.path,
+                                               opt_.solve.bits);
+                if (csv) {
+                    formats::append_result_csv_row(c.out, r.line, s.result, with_enclosure);
+                    if (derived_) append_derived_csv_cells(c.out, sphere_as_ellipsoid(r.query), &s.result);
+                    if (derived_enclosure_) append_derived_enclosure_csv_cells(c.out, de);
+                } else {
+                    formats::append_result_json(c.out, r.line, s.result, with_enclosure);
+                    if (derived_) insert_derived_json(c.out, sphere_as_ellipsoid(r.query), s.result);
+                    if (derived_enclosure_) insert_derived_enclosure_json(c.out, s.result, de);
+                }
             }
             c.out.push_back('\n');
         });
@@ -127,6 +138,7 @@ private:
     };
     const Options& opt_;
     const bool derived_;  // --derived: the sphere is the ellipsoid R, R, R (cli/derived_fields.hpp)
+    const bool derived_enclosure_;  // --derived-enclosure
     std::vector<Scratch> scratch_;
 };
 
@@ -150,9 +162,11 @@ int run_solve(int argc, char** argv) {
     if (ellipsoid.given) return run_ellipsoid(app, opt, ellipsoid, out, false);
     opt.solve.want_enclosure = opt.path != Path::fast;
     const unsigned threads = parallel::resolve_threads(opt.threads, std::size_t(-1));
-    SolveBody body(opt, threads, ellipsoid.derived);
+    SolveBody body(opt, threads, ellipsoid.derived, ellipsoid.derived_enclosure);
     std::vector<std::string> columns = formats::result_csv_columns();
     if (ellipsoid.derived) columns.insert(columns.end(), derived_csv_columns().begin(), derived_csv_columns().end());
+    if (ellipsoid.derived_enclosure)
+        columns.insert(columns.end(), derived_enclosure_csv_columns().begin(), derived_enclosure_csv_columns().end());
     const std::string head = opt.format == Format::csv ? formats::csv_header({"line"}, columns) + "\n" : std::string();
     bool any_error = false;
     std::string read_error;

@@ -4,6 +4,7 @@
 
 #include <optional>
 
+#include "ellipsoid/ell_derived.hpp"
 #include "formats/json_writer.hpp"
 
 namespace alhazen::cli {
@@ -65,6 +66,79 @@ void append_derived_csv_cells(std::string& row, const EllipsoidQuery& q, const R
         row += "," + num(d->lat_deg) + "," + num(d->lon_deg) + "," + num(d->h);
     else
         row += ",,,";
+}
+
+std::optional<DerivedEnclosures> derived_enclosures_of(const EllipsoidQuery& q, const Query* sphere, const Result& r,
+                                                       Path path, int bits) {
+    if (r.classification.status != Status::reflects || path == Path::fast) return std::nullopt;
+    try {
+        return ellipsoid::derived_enclosures_from(q, sphere, path, bits, &r);
+    } catch (const std::exception&) {
+        return std::nullopt;
+    }
+}
+
+namespace {
+
+// {"enclosure":["lo","hi"],"correctly_rounded":x|null}
+std::string certified_json(const CertifiedValue& v) {
+    std::string s = "{\"enclosure\":[";
+    formats::append_json_quoted(s, v.enclosure.lo.text());
+    s += ',';
+    formats::append_json_quoted(s, v.enclosure.hi.text());
+    s += "],\"correctly_rounded\":" + (v.rounded_ok ? num(v.rounded) : std::string("null")) + "}";
+    return s;
+}
+
+}  // namespace
+
+void insert_derived_enclosure_json(std::string& json, const Result& r, const std::optional<DerivedEnclosures>& d) {
+    if (r.classification.status != Status::reflects || json.empty() || json.back() != '}') return;
+    json.pop_back();
+    if (!d) {
+        json += ",\"derived_enclosure\":null}";
+        return;
+    }
+    auto vec = [](const std::array<CertifiedValue, 3>& v) {
+        return "[" + certified_json(v[0]) + "," + certified_json(v[1]) + "," + certified_json(v[2]) + "]";
+    };
+    json += ",\"derived_enclosure\":{\"elevation_deg\":" + certified_json(d->elevation_deg) +
+            ",\"excess_delay\":" + certified_json(d->excess_delay) + ",\"normal\":" + vec(d->normal) +
+            ",\"reflected\":" + vec(d->reflected);
+    if (d->geodetic)
+        json += ",\"lat_deg\":" + certified_json(d->lat_deg) + ",\"lon_deg\":" + certified_json(d->lon_deg) +
+                ",\"h\":" + certified_json(d->h);
+    json += "}}";
+}
+
+const std::vector<std::string>& derived_enclosure_csv_columns() {
+    static const std::vector<std::string> cols = [] {
+        std::vector<std::string> c;
+        for (const std::string& name : derived_csv_columns())
+            for (const char* part : {"_lo", "_hi", "_cr"}) c.push_back(name + part);
+        return c;
+    }();
+    return cols;
+}
+
+void append_derived_enclosure_csv_cells(std::string& row, const std::optional<DerivedEnclosures>& d) {
+    if (!d) {
+        row.append(derived_enclosure_csv_columns().size(), ',');
+        return;
+    }
+    auto cell = [&row](const CertifiedValue& v) {
+        row += "," + v.enclosure.lo.text() + "," + v.enclosure.hi.text() + "," + (v.rounded_ok ? num(v.rounded) : "");
+    };
+    for (const CertifiedValue* v : {&d->elevation_deg, &d->excess_delay, &d->normal[0], &d->normal[1], &d->normal[2],
+                                    &d->reflected[0], &d->reflected[1], &d->reflected[2]})
+        cell(*v);
+    if (d->geodetic) {
+        cell(d->lat_deg);
+        cell(d->lon_deg);
+        cell(d->h);
+    } else {
+        row.append(9, ',');
+    }
 }
 
 }  // namespace alhazen::cli

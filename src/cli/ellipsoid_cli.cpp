@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -32,6 +33,7 @@ struct ERecord {
     EllipsoidQuery q;
     std::string error;
     Result result;
+    std::optional<DerivedEnclosures> derived_enclosure;  // --derived-enclosure
 };
 
 // "x,y,z" -> three exact numbers; `what` names the option in messages.
@@ -136,6 +138,11 @@ void add_ellipsoid_option(App& app, EllipsoidOption& e, Options& opt, bool with_
                                               "normal, reflected direction, lat/lon/h on a body of revolution) to\n" +
                                               "each reflecting record: JSON \"derived\", or CSV columns after the\n" +
                                               "result's (docs/ellipsoid.md); sphere or --ellipsoid");
+    if (with_derived)
+        app.flag("--derived-enclosure", e.derived_enclosure,
+                 std::string("add certified enclosures of the derived quantities (width <= 2^-bits)\n") +
+                     "and their correctly rounded values: JSON \"derived_enclosure\", or CSV\n" +
+                     "columns <quantity>_lo,_hi,_cr after the others; --path certified or exact");
     app.custom("--ellipsoid", "A,B,C", std::string("solve on the ellipsoid of semi-axes A, B, C along x, y, z\n") +
                    "(centred at --center), or a datum: wgs84, grs80 (docs/ellipsoid.md);\n" +
                    "records may then have 12 fields: sx sy sz lx ly lz cx cy cz a b c",
@@ -153,6 +160,11 @@ void add_ellipsoid_option(App& app, EllipsoidOption& e, Options& opt, bool with_
                    return std::string();
                });
     app.flag("--L-is-direction", e.l_direction, "with --ellipsoid: the records' lx ly lz are directions towards a\nlight at infinity");
+    app.check([&opt, &e] {
+        if (e.derived_enclosure && opt.path == Path::fast)
+            return std::string("--derived-enclosure needs N's enclosure: --path certified or exact, not fast");
+        return std::string();
+    });
     app.check([&app, &opt, &e] {
         if (app.given("--L-direction") && app.given("--L")) return std::string("--L and --L-direction exclude each other");
         if (e.l_direction && !app.given("--ellipsoid"))
@@ -174,6 +186,8 @@ int run_ellipsoid(const App& app, const Options& opt, const EllipsoidOption& e, 
         classify_only ? formats::classification_csv_columns() : formats::result_csv_columns();
     std::vector<std::string> head = cols;
     if (e.derived) head.insert(head.end(), derived_csv_columns().begin(), derived_csv_columns().end());
+    if (e.derived_enclosure)
+        head.insert(head.end(), derived_enclosure_csv_columns().begin(), derived_enclosure_csv_columns().end());
     bool any_error = false;
     bool write_ok = !csv || out.write(formats::csv_header({"line"}, head) + "\n");
     std::ifstream file;
@@ -231,6 +245,9 @@ int run_ellipsoid(const App& app, const Options& opt, const EllipsoidOption& e, 
                                                  r.result.classification = classify_ellipsoid(r.q);
                                              else
                                                  r.result = solve_ellipsoid(r.q, opt.path, so);
+                                             if (!classify_only && e.derived_enclosure)
+                                                 r.derived_enclosure =
+                                                     derived_enclosures_of(r.q, nullptr, r.result, opt.path, so.bits);
                                          } catch (const std::exception& ex) {
                                              r.ok = false;
                                              r.error = "line " + std::to_string(r.line) + ": " + ex.what();
@@ -246,15 +263,18 @@ int run_ellipsoid(const App& app, const Options& opt, const EllipsoidOption& e, 
                 any_error = true;
                 text += csv ? formats::error_csv_row(r.line, r.error, cols.size()) : formats::error_json(r.line, r.error);
                 if (csv && e.derived) append_derived_csv_cells(text, r.q, nullptr);
+                if (csv && e.derived_enclosure) append_derived_enclosure_csv_cells(text, std::nullopt);
             } else if (classify_only) {
                 text += csv ? formats::classification_csv_row(r.line, r.result.classification)
                             : formats::classification_json(r.line, r.result.classification);
             } else if (csv) {
                 text += formats::result_csv_row(r.line, r.result, with_enclosure);
                 if (e.derived) append_derived_csv_cells(text, r.q, &r.result);
+                if (e.derived_enclosure) append_derived_enclosure_csv_cells(text, r.derived_enclosure);
             } else {
                 std::string j = formats::result_json(r.line, r.result, with_enclosure);
                 if (e.derived) insert_derived_json(j, r.q, r.result);
+                if (e.derived_enclosure) insert_derived_enclosure_json(j, r.result, r.derived_enclosure);
                 text += j;
             }
             text.push_back('\n');

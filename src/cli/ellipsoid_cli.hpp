@@ -15,13 +15,15 @@ namespace alhazen::cli {
 struct EllipsoidOption {
     bool given = false;
     bool derived = false;  ///< --derived (solve only): append the derived quantities
+    bool derived_enclosure = false;  ///< --derived-enclosure (solve only): their certified enclosures
     bool l_direction = false;  ///< --L-direction (single query) or --L-is-direction (records)
     Point axes{Number(1.0), Number(1.0), Number(1.0)};
 };
 
 /// Declares --ellipsoid on `app` (after add_record_options: it reads
 /// opt.numbers) and its checks (no --radius, no --example, no --algebraic);
-/// with `with_derived` also --derived (the sphere solver's too: cli/derived_fields.hpp);
+/// with `with_derived` also --derived and --derived-enclosure (the sphere solver's too:
+/// cli/derived_fields.hpp);
 /// --L-direction x,y,z (instead of --L) and --L-is-direction (records) for a
 /// light at infinity (need --ellipsoid).
 void add_ellipsoid_option(App& app, EllipsoidOption& e, Options& opt, bool with_derived);

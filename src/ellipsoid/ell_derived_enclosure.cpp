@@ -363,10 +363,19 @@ bool finish(const Ival& x, int bits, CertifiedValue& out, bool& decided) {
     long ex = 0;
     for (mpfr_srcptr v : {x.lo, x.hi})
         if (!mpfr_zero_p(v)) ex = std::max(ex, static_cast<long>(mpfr_get_exp(v)));
-    const mpfr_prec_t q = static_cast<mpfr_prec_t>(std::max(64L, ex + bits + 16));
-    Ival y(std::min<mpfr_prec_t>(q, x.prec()));
-    mpfr_set(y.lo, x.lo, MPFR_RNDD);
-    mpfr_set(y.hi, x.hi, MPFR_RNDU);
+    // The rounding is decided on x; the shortened endpoints keep at least the bits that decide it
+    // (a value near a midpoint between doubles needs more than bits + 16).
+    const bool x_decided = mpfr_get_d(x.lo, MPFR_RNDN) == mpfr_get_d(x.hi, MPFR_RNDN);
+    mpfr_prec_t q = std::min<mpfr_prec_t>(static_cast<mpfr_prec_t>(std::max(64L, ex + bits + 16)), x.prec());
+    Ival y(q);
+    for (;;) {
+        mpfr_set_prec(y.lo, q);
+        mpfr_set_prec(y.hi, q);
+        mpfr_set(y.lo, x.lo, MPFR_RNDD);
+        mpfr_set(y.hi, x.hi, MPFR_RNDU);
+        if (!x_decided || q >= x.prec() || mpfr_get_d(y.lo, MPFR_RNDN) == mpfr_get_d(y.hi, MPFR_RNDN)) break;
+        q = std::min<mpfr_prec_t>(2 * q, x.prec());
+    }
     plus_zero(y);
     core::MpfrVar wd(y.prec() + 8);
     mpfr_sub(wd, y.hi, y.lo, MPFR_RNDU);

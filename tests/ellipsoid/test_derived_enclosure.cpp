@@ -460,6 +460,25 @@ BOOST_AUTO_TEST_CASE(wgs84_meridian_independent) {
     wgs84_meridian(6878000, 0, -3300000, 26000000, "wgs84 meridian low");
 }
 
+// On the unit sphere at the origin the unit normal is N itself, so its correctly rounded doubles
+// are the solver's correctly rounded N (the sphere solver, not the code under test).  This query
+// (from the sphere families, seed 5) has N_z = -0x1.7ffffffffffda80000000005bd...p-50, within
+// 2^-84 relative of a midpoint between two doubles: its rounding needs a much tighter enclosure
+// than 2^-64 (and more endpoint bits than bits + 16), at bits 64 too.
+BOOST_AUTO_TEST_CASE(near_midpoint_rounding) {
+    const Query q = sphere_query("0x1.0000000000004p+0", "0", "0", "3", "1", "-3");
+    const Result r = solve(q, Path::exact);
+    BOOST_REQUIRE(r.classification.status == Status::reflects);
+    for (int bits : {64, 1000})
+        for (Path p : {Path::certified, Path::exact}) {
+            const DerivedEnclosures d = sphere_derived_enclosures(q, p, bits);
+            for (int i = 0; i < 3; ++i) {
+                BOOST_TEST(d.normal[i].rounded_ok, "bits " << bits << " normal " << i);
+                BOOST_TEST(d.normal[i].rounded == r.n[i], "bits " << bits << " normal " << i);
+            }
+        }
+}
+
 // The longitude across the antimeridian and the usage errors.
 BOOST_AUTO_TEST_CASE(antimeridian_and_errors) {
     // S and L mirror images in the x-z plane about the -x axis of the unit sphere: S = (-3, 1, 0),

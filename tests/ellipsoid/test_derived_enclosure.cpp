@@ -369,17 +369,20 @@ BOOST_AUTO_TEST_CASE(wgs84_pole) {
 // n(phi); the rest from N = X(phi).  No KKT system, no D (N - C).
 namespace {
 
-void wgs84_meridian(long rho_s, long z_s, long rho_l, long z_l, const std::string& what) {
+// (cos lam, sin lam) = (cq, sq), rational with cq^2 + sq^2 = 1.
+void wgs84_meridian(long rho_s, long z_s, long rho_l, long z_l, const mpq_class& cq, const mpq_class& sq,
+                    const std::string& what) {
     Counts c;
     const R a(6378137L), f = R(1L) / R("298257223563/1000000000"), e2 = f * (R(2L) - f);
-    const R cl("3/5"), sl("4/5");
+    BOOST_REQUIRE(cq * cq + sq * sq == 1);
+    const R cl(cq), sl(sq);
     EllipsoidQuery q;
     BOOST_REQUIRE(ellipsoid_datum("wgs84", q.axes));
-    // Integers below 2^53: exact doubles (the products by 3/5, 4/5 are integers, exact too).
+    // Integers below 2^53: exact doubles.
     const double rs = static_cast<double>(rho_s), zs = static_cast<double>(z_s), rl = static_cast<double>(rho_l),
                  zl = static_cast<double>(z_l);
-    q.s = {Number(rs * 3 / 5), Number(rs * 4 / 5), Number(zs)};
-    q.l = {Number(rl * 3 / 5), Number(rl * 4 / 5), Number(zl)};
+    q.s = {alhazen_test::to_number(rho_s * cq), alhazen_test::to_number(rho_s * sq), Number(zs)};
+    q.l = {alhazen_test::to_number(rho_l * cq), alhazen_test::to_number(rho_l * sq), Number(zl)};
     // In the plane: coordinates (rho, z).
     auto point = [&](const R& phi, R& rho, R& z) {
         const R s = rsin(phi), r = a / rsqrt(R(1L) - e2 * s * s);
@@ -425,7 +428,7 @@ void wgs84_meridian(long rho_s, long z_s, long rho_l, long z_l, const std::strin
     Expected e = from_n(N, n, S, L, false);
     e.geodetic = true;
     e.lat = deg(phi);
-    e.lon = deg(ratan2(R(4L), R(3L)));
+    e.lon = deg(ratan2(sl, cl));
     std::printf("%s: N at geodetic latitude %.15f deg, elevation %.12f deg, excess delay %.6f m\n", what.c_str(),
                 mpfr_get_d(e.lat.v, MPFR_RNDN), mpfr_get_d(e.elevation.v, MPFR_RNDN), mpfr_get_d(e.delay.v, MPFR_RNDN));
     run_ellipsoid(q, e, what, c);
@@ -456,8 +459,32 @@ void wgs84_meridian(long rho_s, long z_s, long rho_l, long z_l, const std::strin
 // and a LEO receiver over the equator with the transmitter low over its horizon (elevation ~0.37
 // degrees, where the direct excess delay cancels).
 BOOST_AUTO_TEST_CASE(wgs84_meridian_independent) {
-    wgs84_meridian(4900000, 4900000, 15000000, 22000000, "wgs84 meridian high");
-    wgs84_meridian(6878000, 0, -3300000, 26000000, "wgs84 meridian low");
+    const mpq_class c35(3, 5), s45(4, 5);
+    wgs84_meridian(4900000, 4900000, 15000000, 22000000, c35, s45, "wgs84 meridian high");
+    wgs84_meridian(6878000, 0, -3300000, 26000000, c35, s45, "wgs84 meridian low");
+    // The southern hemisphere in the third quadrant (lon atan2(-4, -3) ~ -126.87 degrees).
+    wgs84_meridian(4900000, -4900000, 15000000, -22000000, -c35, -s45, "wgs84 meridian south-west");
+}
+
+// Next to the antimeridian: the meridian plane of (cos lam, sin lam) = (-(1 - t^2), 2t)/(1 + t^2)
+// with t = +-2^-100, so N_y ~ +-5e-24 m: N's box at 64 bits (width 2^-64 ~ 5e-20) straddles y = 0
+// with x < 0, where lon is near 180 or near -180 by the sign of N_y: the longitude must not be
+// decided there (its enclosure passes 180), and N's precision grows until it is: lon rounds to
+// 180 for t > 0 and to -180 for t < 0.
+BOOST_AUTO_TEST_CASE(wgs84_antimeridian) {
+    for (int sign : {1, -1}) {
+        mpq_class t(sign);
+        mpq_div_2exp(t.get_mpq_t(), t.get_mpq_t(), 100);
+        const mpq_class cq = -(1 - t * t) / (1 + t * t), sq = 2 * t / (1 + t * t);
+        wgs84_meridian(4900000, 4900000, 15000000, 22000000, cq, sq, sign > 0 ? "antimeridian +" : "antimeridian -");
+        EllipsoidQuery q;
+        BOOST_REQUIRE(ellipsoid_datum("wgs84", q.axes));
+        q.s = {alhazen_test::to_number(4900000 * cq), alhazen_test::to_number(4900000 * sq), Number(4900000.0)};
+        q.l = {alhazen_test::to_number(15000000 * cq), alhazen_test::to_number(15000000 * sq), Number(22000000.0)};
+        const DerivedEnclosures d = ellipsoid_derived_enclosures(q, Path::certified, 64);
+        BOOST_TEST(d.lon_deg.rounded_ok);
+        BOOST_TEST(d.lon_deg.rounded == (sign > 0 ? 180.0 : -180.0));
+    }
 }
 
 // On the unit sphere at the origin the unit normal is N itself, so its correctly rounded doubles

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "alhazen/ellipsoid.hpp"
 #include "cli/command.hpp"
 #include "cli/ellipsoid_cli.hpp"
 #include "cli/options.hpp"
@@ -27,6 +28,7 @@ namespace {
 const char* const classify_text =
     "Usage: alhazen classify [FILE] [OPTIONS]\n"
     "       alhazen classify --S x,y,z --L x,y,z [--center x,y,z] [--radius r] [OPTIONS]\n"
+    "       alhazen classify --S x,y,z --L-direction x,y,z [--center x,y,z] [--radius r] [OPTIONS]\n"
     "       alhazen classify --example [OPTIONS]\n"
     "\n"
     "Prints the exact classification (status and flags) of every record of FILE\n"
@@ -47,7 +49,8 @@ const char* const classify_epilog =
 // Parses, classifies and formats one chunk (cli/pipeline.hpp).
 class ClassifyBody : public ChunkBody {
 public:
-    ClassifyBody(const Options& opt, unsigned threads) : opt_(opt), scratch_(threads) {}
+    ClassifyBody(const Options& opt, unsigned threads, bool direction)
+        : opt_(opt), direction_(direction), scratch_(threads) {}
 
     void process(Chunk& c, unsigned worker) override {
         formats::Record& rec = scratch_[worker].record;
@@ -56,7 +59,9 @@ public:
             Classification cl;
             if (r.ok) {
                 try {
-                    cl = classify(r.query);
+                    // A light at infinity: the ellipsoid R, R, R's exact classifier
+                    // (docs/ellipsoid.md §8, Corollary E3).
+                    cl = direction_ ? classify_ellipsoid(direction_query(r.query)) : classify(r.query);
                 } catch (...) {
                     r.ok = false;
                     r.error = "line " + std::to_string(r.line) + ": " + parallel::failure_reason();
@@ -82,6 +87,7 @@ private:
         formats::Record record;
     };
     const Options& opt_;
+    const bool direction_;  // --L-direction / --L-is-direction
     std::vector<Scratch> scratch_;
 };
 
@@ -98,7 +104,7 @@ int run_classify(int argc, char** argv) {
     if (int rc = start_command(app, argc, argv, opt, source, out); rc >= 0) return rc;
     if (ellipsoid.given) return run_ellipsoid(app, opt, ellipsoid, out, true);
     const unsigned threads = parallel::resolve_threads(opt.threads, std::size_t(-1));
-    ClassifyBody body(opt, threads);
+    ClassifyBody body(opt, threads, ellipsoid.l_direction);
     const std::string head = opt.format == Format::csv
                                  ? formats::csv_header({"line"}, formats::classification_csv_columns()) + "\n"
                                  : std::string();

@@ -35,6 +35,7 @@ namespace {
 const char* const solve_text =
     "Usage: alhazen solve [FILE] [OPTIONS]\n"
     "       alhazen solve --S x,y,z --L x,y,z [--center x,y,z] [--radius r] [OPTIONS]\n"
+    "       alhazen solve --S x,y,z --L-direction x,y,z [--center x,y,z] [--radius r] [OPTIONS]\n"
     "       alhazen solve --example [OPTIONS]\n"
     "\n"
     "Computes the certified point N where light from L reflects off the sphere to S,\n"
@@ -59,8 +60,8 @@ const char* const solve_epilog =
 // Parses, solves and formats one chunk (cli/pipeline.hpp).
 class SolveBody : public ChunkBody {
 public:
-    SolveBody(const Options& opt, unsigned threads, bool derived, bool derived_enclosure)
-        : opt_(opt), derived_(derived), derived_enclosure_(derived_enclosure), scratch_(threads) {}
+    SolveBody(const Options& opt, unsigned threads, bool derived, bool derived_enclosure, bool direction)
+        : opt_(opt), derived_(derived), derived_enclosure_(derived_enclosure), direction_(direction), scratch_(threads) {}
 
     void process(Chunk& c, unsigned worker) override {
         Scratch& s = scratch_[worker];
@@ -76,7 +77,12 @@ public:
             }
             if (r.ok) {
                 try {
-                    if (opt_.path == Path::fast) {
+                    if (direction_) {
+                        // A light at infinity (--L-direction, --L-is-direction): the sphere is
+                        // the ellipsoid R, R, R, solved exactly by the ellipsoid solver's own
+                        // limit (docs/ellipsoid.md §8); every path, the same flags' meanings.
+                        s.result = solve_ellipsoid(direction_query(r.query), opt_.path, opt_.solve);
+                    } else if (opt_.path == Path::fast) {
                         // What solve(q, Path::fast) returns, without building and
                         // moving a whole Result per record: the record's inputs are
                         // binary64 (checked above), and s.result is only ever given
@@ -114,15 +120,15 @@ public:
             } else {
                 std::optional<DerivedEnclosures> de;
                 if (derived_enclosure_)
-                    de = derived_enclosures_of(sphere_as_ellipsoid(r.query), &r.query, s.result, opt_.path,
+                    de = derived_enclosures_of(derived_query(r.query), direction_ ? nullptr : &r.query, s.result, opt_.path,
                                                opt_.solve.bits);
                 if (csv) {
                     formats::append_result_csv_row(c.out, r.line, s.result, with_enclosure);
-                    if (derived_) append_derived_csv_cells(c.out, sphere_as_ellipsoid(r.query), &s.result);
+                    if (derived_) append_derived_csv_cells(c.out, derived_query(r.query), &s.result);
                     if (derived_enclosure_) append_derived_enclosure_csv_cells(c.out, de);
                 } else {
                     formats::append_result_json(c.out, r.line, s.result, with_enclosure);
-                    if (derived_) insert_derived_json(c.out, sphere_as_ellipsoid(r.query), s.result);
+                    if (derived_) insert_derived_json(c.out, derived_query(r.query), s.result);
                     if (derived_enclosure_) insert_derived_enclosure_json(c.out, s.result, de);
                 }
             }
@@ -131,6 +137,9 @@ public:
     }
 
 private:
+    EllipsoidQuery derived_query(const Query& q) const {
+        return direction_ ? direction_query(q) : sphere_as_ellipsoid(q);
+    }
     struct alignas(64) Scratch {
         formats::Record record;
         Result result;
@@ -139,6 +148,7 @@ private:
     const Options& opt_;
     const bool derived_;  // --derived: the sphere is the ellipsoid R, R, R (cli/derived_fields.hpp)
     const bool derived_enclosure_;  // --derived-enclosure
+    const bool direction_;  // --L-direction / --L-is-direction: q.l is the direction towards the light
     std::vector<Scratch> scratch_;
 };
 
@@ -162,7 +172,7 @@ int run_solve(int argc, char** argv) {
     if (ellipsoid.given) return run_ellipsoid(app, opt, ellipsoid, out, false);
     opt.solve.want_enclosure = opt.path != Path::fast;
     const unsigned threads = parallel::resolve_threads(opt.threads, std::size_t(-1));
-    SolveBody body(opt, threads, ellipsoid.derived, ellipsoid.derived_enclosure);
+    SolveBody body(opt, threads, ellipsoid.derived, ellipsoid.derived_enclosure, ellipsoid.l_direction);
     std::vector<std::string> columns = formats::result_csv_columns();
     if (ellipsoid.derived) columns.insert(columns.end(), derived_csv_columns().begin(), derived_csv_columns().end());
     if (ellipsoid.derived_enclosure)

@@ -128,6 +128,14 @@ ERecord make_record(const std::vector<std::string>& f, std::uint64_t line, const
 
 }  // namespace
 
+EllipsoidQuery direction_query(const Query& q) {
+    EllipsoidQuery e;
+    e.s = q.s, e.l = q.l, e.center = q.center;
+    e.axes = {q.radius, q.radius, q.radius};
+    e.l_is_direction = true;
+    return e;
+}
+
 bool parse_ellipsoid_axes(const std::string& v, NumberMode mode, Point& axes, std::string& error) {
     return parse_axes(v, mode, axes, error);
 }
@@ -152,14 +160,14 @@ void add_ellipsoid_option(App& app, EllipsoidOption& e, Options& opt, bool with_
                    e.given = true;
                    return std::string();
                });
-    app.custom("--L-direction", "x,y,z", "with --ellipsoid, instead of --L: the direction towards a light\nat infinity (the sun)",
+    app.custom("--L-direction", "x,y,z", "instead of --L: the direction towards a light at infinity (the\nsun); sphere or --ellipsoid",
                [&e, &opt](const std::string& v) {
                    std::string error;
                    if (!parse3("--L-direction", v, opt.numbers, opt.single_query.l, error)) return error;
                    e.l_direction = true;
                    return std::string();
                });
-    app.flag("--L-is-direction", e.l_direction, "with --ellipsoid: the records' lx ly lz are directions towards a\nlight at infinity");
+    app.flag("--L-is-direction", e.l_direction, "the records' lx ly lz are directions towards a light at\ninfinity (sphere or --ellipsoid records)");
     app.check([&opt, &e] {
         if (e.derived_enclosure && opt.path == Path::fast)
             return std::string("--derived-enclosure needs N's enclosure: --path certified or exact, not fast");
@@ -167,8 +175,10 @@ void add_ellipsoid_option(App& app, EllipsoidOption& e, Options& opt, bool with_
     });
     app.check([&app, &opt, &e] {
         if (app.given("--L-direction") && app.given("--L")) return std::string("--L and --L-direction exclude each other");
-        if (e.l_direction && !app.given("--ellipsoid"))
-            return std::string("--L-direction and --L-is-direction need --ellipsoid (a sphere: --ellipsoid R,R,R)");
+        if (e.l_direction && opt.example)
+            return std::string("--L-is-direction does not apply to --example (its lights are points)");
+        if (e.l_direction && opt.solve.want_algebraic)
+            return std::string("--algebraic is not available with a light at infinity");
         if (!app.given("--ellipsoid")) return std::string();
         if (app.given("--radius")) return std::string("--radius and --ellipsoid exclude each other");
         if (opt.example) return std::string("--example has no ellipsoid records (give FILE or --S/--L)");

@@ -6,6 +6,8 @@
 // same JSON/CSV writers, keys and exit codes).
 #pragma once
 
+#include "alhazen/alhazen.hpp"
+#include "alhazen/ellipsoid.hpp"
 #include "alhazen/types.hpp"
 #include "cli/app.hpp"
 #include "cli/options.hpp"
@@ -25,8 +27,12 @@ struct EllipsoidOption {
 /// with `with_derived` also --derived and --derived-enclosure (the sphere solver's too:
 /// cli/derived_fields.hpp);
 /// --L-direction x,y,z (instead of --L) and --L-is-direction (records) for a
-/// light at infinity (need --ellipsoid).
+/// light at infinity (sphere or ellipsoid; not with --example or --algebraic).
 void add_ellipsoid_option(App& app, EllipsoidOption& e, Options& opt, bool with_derived);
+
+/// The ellipsoid query of a sphere record (or --S/--L-direction query) whose lx ly lz are the
+/// direction towards a light at infinity: axes (R, R, R), l_is_direction (docs/ellipsoid.md §8).
+EllipsoidQuery direction_query(const Query& q);
 
 /// Parses the value of --ellipsoid ("A,B,C" in `mode`, or "wgs84" / "grs80") into `axes`;
 /// false with the reason in `error`.

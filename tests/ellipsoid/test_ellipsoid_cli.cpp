@@ -217,7 +217,10 @@ BOOST_AUTO_TEST_CASE(light_direction) {
     BOOST_REQUIRE(l.size() == 2u);
     BOOST_TEST(has(l[0], "\"flags\":[\"grazing\"]"));
     BOOST_TEST(has(l[1], "\"status\":\"shadowed\""));
-    BOOST_TEST(run("solve --S 5,0,0 --L-direction 1,0,0").code == 2);
+    // Without --ellipsoid: the sphere solver (unit sphere), S and the light on the +x axis: N = (1, 0, 0).
+    r = run("solve --S 5,0,0 --L-direction 1,0,0");
+    BOOST_TEST(r.code == 0);
+    BOOST_TEST(has(r.out, "\"flags\":[\"parallel\"],\"n\":[\"0x1p+0\",\"0x0p+0\",\"0x0p+0\"]"));
     BOOST_TEST(run("solve --S 5,0,0 --L 1,2,3 --L-direction 1,0,0 --ellipsoid 1,1,1").code == 2);
     BOOST_TEST(has(run("classify --S 5,0,0 --L-direction 0,0,0 --ellipsoid 1,1,1").out, "light_not_outside"));
 }

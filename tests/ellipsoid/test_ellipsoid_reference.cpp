@@ -3,12 +3,35 @@
 //
 // Reference: N minimises f(X) = |X - L| + |X - S| over the surface (docs/ellipsoid.md §1).
 // Parametrise the surface by X(theta, phi) = (A_i cos phi cos theta, A_j cos phi sin theta,
-// A_k sin phi) with the pole axis k chosen away from N (from a coarse grid), locate the global
-// minimum on a 96 x 48 grid in double, then minimise by nested golden-section search in MPFR at
-// 256 bits (outer over theta of the inner minimum over phi) until both brackets are below 2^-118.
-// The argmin of a smooth minimum is determined to about the square root of the evaluation
-// precision, ~2^-126 relative, so agreement to 2^-80 relative (far beyond double precision)
-// checks the certified enclosures.  This is an independent numerical reference, not a proof.
+// A_k sin phi) with the pole axis k chosen away from N (from a coarse 96 x 48 grid in double: a
+// heuristic, it only decides which parametrisation is used), then
+//  1. a PROVED bracket by branch and bound over the parameter rectangle (below, `bracket`):
+//     the cells cover theta in theta0 + [-3218/1024, 3218/1024] (an interval of length > 2 pi)
+//     and phi in [-1609/1024, 1609/1024] (contains [-pi/2, pi/2]), so every point of the surface,
+//     and in particular the global minimiser N (unique, Theorem E1), is X of a point of some cell.
+//     Lipschitz bound of F = f o X on a cell [t0 - h_t, t0 + h_t] x [p0 - h_p, p0 + h_p]:
+//     f is 2-Lipschitz in space (|X - L| and |X - S| are 1-Lipschitz; at infinity
+//     -d.X is 1-Lipschitz for the unit d), |dX/dtheta| = |cos phi| (A_i^2 sin^2 theta +
+//     A_j^2 cos^2 theta)^(1/2) <= max(A_i, A_j) |cos phi| and |dX/dphi| = (sin^2 phi (A_i^2 cos^2
+//     theta + A_j^2 sin^2 theta) + A_k^2 cos^2 phi)^(1/2) <= max_m A_m.  Along the path (t0, p0) ->
+//     (t, p0) -> (t, p), |F(t, p) - F(t0, p0)| <= 2 max(A_i, A_j) |cos p0| |t - t0| +
+//     2 max_m A_m |p - p0|, so on the cell F >= F(t0, p0) - L_t h_t - L_p h_p =: lb with
+//     L_t = 2 max(A_i, A_j) max_cell |cos phi| (|cos| attains its maximum over an interval of
+//     [-pi, pi] at an endpoint or at 0) and L_p = 2 max_m A_m.  F(t0, p0) is enclosed in this
+//     suite's MPFR intervals (directed rounding, support/mpfr_interval.hpp; t0, p0 are dyadic and
+//     exact), and lb and the best upper bound ub of min F (the least upper end of an enclosure
+//     of F at a centre) are rounded outward.  Near the minimiser a second-order bound (Taylor
+//     with a bound M of the second derivatives of F on the cell, `cell_lower_bound`) replaces
+//     it, so that the surviving cells stay few.  A cell with lb > ub >= min F contains no
+//     minimiser and is discarded; the others are halved across the side with the larger
+//     L h until the survivors lie in a box of side <= 1/8 in both parameters.  The box is then
+//     proved to contain (a parameter of) N; the certified N is checked to lie in X(box).
+//  2. nested golden-section search in MPFR at 256 bits inside that box (outer over theta of the
+//     inner minimum over phi) until both brackets are below 2^-118.  The bracket is proved; the
+//     convergence of golden section to the minimiser inside it assumes unimodality there (not
+//     proved).  The argmin of a smooth minimum is determined to about the square root of the
+//     evaluation precision, ~2^-126 relative, so agreement to 2^-80 relative (far beyond double
+//     precision) checks the certified enclosures.
 // Interval checks (this suite's own MPFR intervals): with the enclosure box of N, q(N) - 1, the
 // tangential part (u + v) x n of the reflection law and u.n - v.n contain 0, u.n > 0 (the light
 // sees N), and every width is <= 2^-bits.
@@ -18,10 +41,14 @@
 #include <gmpxx.h>
 #include <mpfr.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "alhazen/ellipsoid.hpp"
 #include "support/exact_input.hpp"
@@ -41,6 +68,7 @@ constexpr mpfr_prec_t P = 256;
 struct RefProblem {
     std::array<mpq_class, 3> ax, s, l;  // semi-axes, S - C, L - C (or the unit direction d when inf)
     bool inf = false;                   // light at infinity: f(X) = -d.X + |X - S| (docs/ellipsoid.md §8)
+    std::array<mpq_class, 3> dir;       // inf: the exact direction (any positive multiple), for the proved bracket
 };
 
 class M {  // a point MPFR number at precision P (round to nearest)
@@ -135,8 +163,235 @@ void golden(G&& g, M lo, M hi, M& arg, M& val) {
     val = mpfr_cmp(fa.v, fb.v) < 0 ? fa : fb;
 }
 
+// ---- 1. the proved bracket (branch and bound; the header's argument) ----
+
+constexpr mpfr_prec_t PB = 128;  // precision of the interval evaluations of the bracket
+
+struct Box {
+    double t_lo, t_hi, p_lo, p_hi;  // theta - theta0 and phi ranges (dyadic)
+    long cells = 0;                 // cells evaluated
+    int survivors = 0;
+    bool ok = false;
+};
+
+// An upper bound of max |cos phi| over [lo, hi] (within [-pi, pi]: |cos| is monotone on
+// [-pi, -pi/2], [-pi/2, 0], [0, pi/2], [pi/2, pi], so the maximum is at an endpoint, or 1 at 0;
+// rounding away from zero gives an upper bound of |cos|).
+double cos_max(double lo, double hi) {
+    if (lo <= 0 && hi >= 0) return 1;
+    mpfr_t c;
+    mpfr_init2(c, 64);
+    double m = 0;
+    for (double x : {lo, hi}) {
+        mpfr_set_d(c, x, MPFR_RNDN);
+        mpfr_cos(c, c, MPFR_RNDA);
+        m = std::max(m, std::fabs(mpfr_get_d(c, MPFR_RNDA)));
+    }
+    mpfr_clear(c);
+    return std::min(1.0, m);
+}
+
+// sin and cos of theta0 + t (or of p when theta0 = 0), enclosed; cached per value (the cells of
+// a column share their theta, those of a row their phi).
+struct TrigCache {
+    std::unordered_map<double, std::pair<Ival, Ival>> m;
+    const std::pair<Ival, Ival>& get(double theta0, double t) {
+        auto it = m.find(t);
+        if (it != m.end()) return it->second;
+        mpfr_t th;
+        mpfr_init2(th, PB);
+        mpfr_set_d(th, theta0, MPFR_RNDN);
+        mpfr_add_d(th, th, t, MPFR_RNDN);  // exact: theta0 = m 2^-6, t a double below 4 (< 2^3 in PB bits)
+        Ival sn(PB), cs(PB);
+        Ival::sin_cos(th, PB, sn, cs);
+        mpfr_clear(th);
+        return m.emplace(t, std::make_pair(sn, cs)).first->second;
+    }
+};
+
+struct Bracketing {
+    int i, j, k;
+    double theta0;
+    bool inf;
+    std::array<Ival, 3> A, s, l;  // semi-axes, S - C, L - C (or the unit direction d, enclosed)
+    Ival amax, lt_coef, lp;       // max_m A_m, 2 max(A_i, A_j), 2 max_m A_m
+    TrigCache ct, cp;
+};
+
+// A rigorous lower bound of F over the cell (t, p) +- (ht, hp), and in `f_hi` an upper bound of
+// F at its centre.  Two bounds, the larger is used:
+//   first order:  F >= F(c) - L_t h_t - L_p h_p (the header's Lipschitz argument);
+//   second order: F >= F(c) - |F_t(c)| h_t - |F_p(c)| h_p - (M/2)(h_t + h_p)^2, by Taylor's theorem
+//     with the remainder at a point of the (convex) cell, where every second derivative of
+//     F = f o X is bounded by M = max_m A_m^2 (1/d_L + 1/d_S) + 2 max_m A_m: F_ab = X_a^T (grad^2 f)
+//     X_b + grad f . X_ab with |X_a|, |X_ab| <= max_m A_m (each is a vector of A_m times products of
+//     sines and cosines, one per axis), |grad f| <= 2, |grad^2 f| <= 1/|X - L| + 1/|X - S| (grad^2
+//     |X - P| = (I - w w^T)/|X - P|, w the unit vector; at infinity -d.X has no second derivative:
+//     no 1/d_L term), and d_S, d_L lower bounds of |X - S|, |X - L| on the cell:
+//     |X(x) - X(c)| <= max_m A_m (h_t + h_p) (the same path argument).  Used only when d_S, d_L > 0
+//     (f is smooth on the cell then).
+Ival cell_lower_bound(Bracketing& b, double t, double p, double ht, double hp, mpfr_t f_hi) {
+    const auto& [st, ctt] = b.ct.get(b.theta0, t);
+    const auto& [sp, cpp] = b.cp.get(0, p);
+    const std::size_t i = static_cast<std::size_t>(b.i), j = static_cast<std::size_t>(b.j), k = static_cast<std::size_t>(b.k);
+    std::array<Ival, 3> x{Ival(PB), Ival(PB), Ival(PB)}, xt{Ival(PB), Ival(PB), Ival(PB)}, xp{Ival(PB), Ival(PB), Ival(PB)};
+    x[i] = b.A[i] * (cpp * ctt);
+    x[j] = b.A[j] * (cpp * st);
+    x[k] = b.A[k] * sp;
+    xt[i] = -(b.A[i] * (cpp * st));  // dX/dtheta
+    xt[j] = b.A[j] * (cpp * ctt);
+    xp[i] = -(b.A[i] * (sp * ctt));  // dX/dphi
+    xp[j] = -(b.A[j] * (sp * st));
+    xp[k] = b.A[k] * cpp;
+    Ival a(PB), ds2(PB);
+    for (std::size_t c = 0; c < 3; ++c) {
+        a = b.inf ? a - x[c] * b.l[c] : a + sqr(x[c] - b.l[c]);
+        ds2 = ds2 + sqr(x[c] - b.s[c]);
+    }
+    const Ival dS = sqrt_nonneg(ds2), dL = b.inf ? Ival(PB) : sqrt_nonneg(a);
+    const Ival f = (b.inf ? a : dL) + dS;
+    mpfr_set(f_hi, f.hi(), MPFR_RNDU);
+    const Ival iht = alhazen_test::iv(mpq_class(ht), PB), ihp = alhazen_test::iv(mpq_class(hp), PB);
+    const Ival lt = b.lt_coef * alhazen_test::iv(mpq_class(cos_max(p - hp, p + hp)), PB);
+    Ival lb = f - (lt * iht + b.lp * ihp);
+    // Second order.
+    const Ival reach = b.amax * (iht + ihp);  // |X(x) - X(c)| on the cell
+    const Ival dS_lo = dS - reach, dL_lo = dL - reach;
+    if (!dS_lo.certainly_positive() || (!b.inf && !dL_lo.certainly_positive())) return lb;
+    auto low = [](const Ival& v) {  // the point interval at v's lower end (a lower bound)
+        return Ival::from_endpoints(v.lo(), v.lo(), v.prec());
+    };
+    Ival ft(PB), fp(PB);
+    for (std::size_t c = 0; c < 3; ++c) {
+        Ival g = (x[c] - b.s[c]) / dS;  // grad f = (X - S)/|X - S| + (X - L)/|X - L| (or - d)
+        g = b.inf ? g - b.l[c] : g + (x[c] - b.l[c]) / dL;
+        ft = ft + g * xt[c];
+        fp = fp + g * xp[c];
+    }
+    Ival inv(PB);
+    inv = alhazen_test::iv(mpq_class(1), PB) / low(dS_lo);
+    if (!b.inf) inv = inv + alhazen_test::iv(mpq_class(1), PB) / low(dL_lo);
+    const Ival M = sqr(b.amax) * inv + b.amax * alhazen_test::iv(mpq_class(2), PB);
+    const Ival lb2 = f - (abs(ft) * iht + abs(fp) * ihp + M * sqr(iht + ihp) / alhazen_test::iv(mpq_class(2), PB));
+    if (mpfr_greater_p(lb2.lo(), lb.lo())) lb = lb2;
+    return lb;
+}
+
+Box bracket(const RefProblem& r, int k, double theta0) {
+    Bracketing b;
+    b.k = k;
+    b.i = (k + 1) % 3;
+    b.j = (k + 2) % 3;
+    b.theta0 = theta0;
+    b.inf = r.inf;
+    mpq_class amax(0);
+    const mpq_class aij = std::max(r.ax[static_cast<std::size_t>(b.i)], r.ax[static_cast<std::size_t>(b.j)]);
+    for (std::size_t c = 0; c < 3; ++c) {
+        b.A[c] = alhazen_test::iv(r.ax[c], PB);
+        b.s[c] = alhazen_test::iv(r.s[c], PB);
+        if (r.ax[c] > amax) amax = r.ax[c];
+    }
+    if (r.inf) {  // the unit direction, enclosed: d / |d|
+        Ival n2(PB);
+        for (std::size_t c = 0; c < 3; ++c) n2 = n2 + sqr(alhazen_test::iv(r.dir[c], PB));
+        const Ival n = sqrt_nonneg(n2);
+        for (std::size_t c = 0; c < 3; ++c) b.l[c] = alhazen_test::iv(r.dir[c], PB) / n;
+    } else {
+        for (std::size_t c = 0; c < 3; ++c) b.l[c] = alhazen_test::iv(r.l[c], PB);
+    }
+    b.amax = alhazen_test::iv(amax, PB);
+    b.lt_coef = alhazen_test::iv(2 * aij, PB);
+    b.lp = alhazen_test::iv(2 * amax, PB);
+    struct Cell {
+        double t, p, ht, hp;
+    };
+    std::vector<Cell> cells, next;
+    const double T = 3218.0 / 1024, Ph = 1609.0 / 1024;  // > pi, > pi/2
+    const int nt = 32, np = 16;
+    for (int a = 0; a < nt; ++a)
+        for (int q = 0; q < np; ++q)
+            cells.push_back({-T + T / nt * (2 * a + 1), -Ph + Ph / np * (2 * q + 1), T / nt, Ph / np});
+    Box box;
+    mpfr_t ub, fh;
+    mpfr_inits2(PB, ub, fh, static_cast<mpfr_ptr>(nullptr));
+    mpfr_set_inf(ub, 1);
+    std::vector<Ival> lbs;
+    for (int round = 0; round < 80 && !cells.empty(); ++round) {
+        lbs.clear();
+        for (const Cell& c : cells) {
+            lbs.push_back(cell_lower_bound(b, c.t, c.p, c.ht, c.hp, fh));
+            if (mpfr_less_p(fh, ub)) mpfr_set(ub, fh, MPFR_RNDU);
+            ++box.cells;
+        }
+        next.clear();
+        box.t_lo = box.p_lo = INFINITY;
+        box.t_hi = box.p_hi = -INFINITY;
+        for (std::size_t m = 0; m < cells.size(); ++m) {
+            if (mpfr_greater_p(lbs[m].lo(), ub)) continue;  // lb > ub >= min F: no minimiser in the cell
+            const Cell& c = cells[m];
+            next.push_back(c);
+            box.t_lo = std::min(box.t_lo, c.t - c.ht);
+            box.t_hi = std::max(box.t_hi, c.t + c.ht);
+            box.p_lo = std::min(box.p_lo, c.p - c.hp);
+            box.p_hi = std::max(box.p_hi, c.p + c.hp);
+        }
+        box.survivors = static_cast<int>(next.size());
+        if (box.t_hi - box.t_lo <= 0.125 && box.p_hi - box.p_lo <= 0.125) {
+            box.ok = true;
+            break;
+        }
+        if (next.size() > 20000) break;  // not converging: reported as a failure
+        cells.clear();
+        bool exact = true;
+        for (const Cell& c : next) {
+            // The children tile the parent exactly while the centres (|.| < 4, multiples of the
+            // half-width) have at most 53 significant bits: half-widths >= 2^-48.
+            if (c.ht < std::ldexp(1.0, -48) || c.hp < std::ldexp(1.0, -48)) exact = false;
+            // Halve the longer side in units of the parameters' reach (|X_theta| ~ A |cos phi|).
+            const double wt = cos_max(c.p - c.hp, c.p + c.hp) * c.ht;
+            if (wt >= c.hp) {
+                cells.push_back({c.t - c.ht / 2, c.p, c.ht / 2, c.hp});
+                cells.push_back({c.t + c.ht / 2, c.p, c.ht / 2, c.hp});
+            } else {
+                cells.push_back({c.t, c.p - c.hp / 2, c.ht, c.hp / 2});
+                cells.push_back({c.t, c.p + c.hp / 2, c.ht, c.hp / 2});
+            }
+        }
+        if (!exact) break;  // reported as a failure (box.ok false)
+    }
+    mpfr_clears(ub, fh, static_cast<mpfr_ptr>(nullptr));
+    return box;
+}
+
+// ---- 2. the reference minimiser in the proved bracket ----
+
+struct Reference {
+    std::array<M, 3> x;  // the minimiser found, relative to the centre
+    Box box;             // the proved bracket (theta - theta0, phi)
+    int i = 0, j = 1, k = 2;
+    double theta0 = 0;
+    bool in_box = false;  // the golden-section argmin lies in the box
+};
+
+// True when the point x (relative to the centre, double precision) has a parameter (theta, phi)
+// in the box, up to `slack` (the double conversion's error).
+bool param_in_box(const Reference& ref, const RefProblem& r, const std::array<double, 3>& x, double slack) {
+    const double xi = x[static_cast<std::size_t>(ref.i)] / r.ax[static_cast<std::size_t>(ref.i)].get_d(),
+                 xj = x[static_cast<std::size_t>(ref.j)] / r.ax[static_cast<std::size_t>(ref.j)].get_d(),
+                 xk = x[static_cast<std::size_t>(ref.k)] / r.ax[static_cast<std::size_t>(ref.k)].get_d();
+    const double ph = std::atan2(xk, std::hypot(xi, xj));
+    double t = std::atan2(xj, xi) - ref.theta0;
+    while (t > M_PI) t -= 2 * M_PI;
+    while (t < -M_PI) t += 2 * M_PI;
+    for (double tt : {t, t - 2 * M_PI, t + 2 * M_PI})
+        if (tt >= ref.box.t_lo - slack && tt <= ref.box.t_hi + slack && ph >= ref.box.p_lo - slack &&
+            ph <= ref.box.p_hi + slack)
+            return true;
+    return false;
+}
+
 // The reference minimiser, relative to the centre.
-std::array<M, 3> reference(const RefProblem& r) {
+Reference reference(const RefProblem& r) {
     // Coarse grid: pole axis z first, then the axis where |X_k|/A_k is smallest at the best point.
     int k = 2;
     double bt = 0, bp = 0;
@@ -165,6 +420,13 @@ std::array<M, 3> reference(const RefProblem& r) {
             }
         k = kk;
     }
+    Reference ref;
+    ref.k = k;
+    ref.i = (k + 1) % 3;
+    ref.j = (k + 2) % 3;
+    ref.theta0 = std::round(bt * 64) / 64;  // dyadic: the cells' theta stay exact
+    ref.box = bracket(r, k, ref.theta0);
+    if (!ref.box.ok) return ref;
     Param p;
     p.inf = r.inf;
     p.k = k;
@@ -175,12 +437,14 @@ std::array<M, 3> reference(const RefProblem& r) {
         mpfr_set_q(p.s[c].v, r.s[c].get_mpq_t(), MPFR_RNDN);
         mpfr_set_q(p.l[c].v, r.l[c].get_mpq_t(), MPFR_RNDN);
     }
-    const double dt = 2 * 2 * M_PI / 96, dp = 2 * M_PI / 48;
-    M tlo, thi, plo, phi_hi;
-    mpfr_set_d(tlo.v, bt - dt, MPFR_RNDN);
-    mpfr_set_d(thi.v, bt + dt, MPFR_RNDN);
-    mpfr_set_d(plo.v, bp - dp, MPFR_RNDN);
-    mpfr_set_d(phi_hi.v, bp + dp, MPFR_RNDN);
+    (void)bp;
+    M tlo, thi, plo, phi_hi;  // the proved box (exact: dyadic)
+    mpfr_set_d(tlo.v, ref.theta0, MPFR_RNDN);
+    mpfr_add_d(tlo.v, tlo.v, ref.box.t_lo, MPFR_RNDN);
+    mpfr_set_d(thi.v, ref.theta0, MPFR_RNDN);
+    mpfr_add_d(thi.v, thi.v, ref.box.t_hi, MPFR_RNDN);
+    mpfr_set_d(plo.v, ref.box.p_lo, MPFR_RNDN);
+    mpfr_set_d(phi_hi.v, ref.box.p_hi, MPFR_RNDN);
     M best_phi;
     auto outer = [&](const M& th, M& val) {
         M ct, st, arg;
@@ -201,7 +465,30 @@ std::array<M, 3> reference(const RefProblem& r) {
     mpfr_mul(t.v, cp.v, st.v, MPFR_RNDN);
     mpfr_mul(x[p.j].v, p.A[p.j].v, t.v, MPFR_RNDN);
     mpfr_mul(x[p.k].v, p.A[p.k].v, sp.v, MPFR_RNDN);
-    return x;
+    ref.x = x;
+    // The golden-section argmin inside the proved box (not at an edge it was pushed against).
+    M t0;
+    mpfr_set_d(t0.v, ref.theta0, MPFR_RNDN);
+    mpfr_sub(t0.v, th.v, t0.v, MPFR_RNDN);
+    const double tt = mpfr_get_d(t0.v, MPFR_RNDN), pp = mpfr_get_d(best_phi.v, MPFR_RNDN);
+    ref.in_box = tt > ref.box.t_lo && tt < ref.box.t_hi && pp > ref.box.p_lo && pp < ref.box.p_hi;
+    return ref;
+}
+
+// Checks the proved bracket and the golden-section result against the certified result r.
+void check_bracket(const Reference& ref, const RefProblem& rp, const EllipsoidQuery& q, const Result& r) {
+    BOOST_TEST(ref.box.ok, "branch and bound did not reach a box of side 1/8 (" << ref.box.survivors
+                                                                                 << " cells, box " << ref.box.t_lo << ".."
+                                                                                 << ref.box.t_hi << " x " << ref.box.p_lo
+                                                                                 << ".." << ref.box.p_hi << ")");
+    if (!ref.box.ok) return;
+    std::printf("  bracket: %ld cells evaluated, %d in the final box %.4g x %.4g rad\n", ref.box.cells,
+                ref.box.survivors, ref.box.t_hi - ref.box.t_lo, ref.box.p_hi - ref.box.p_lo);
+    BOOST_TEST(ref.in_box, "golden-section argmin outside the proved box");
+    std::array<double, 3> n{};
+    for (std::size_t i = 0; i < 3; ++i) n[i] = r.n[i] - alhazen_test::to_q(q.center[i]).get_d();
+    // The certified N (rounded; the conversion to parameters in double: slack 2^-30 rad).
+    BOOST_TEST(param_in_box(ref, rp, n, std::ldexp(1.0, -30)), "the certified N is outside the proved bracket");
 }
 
 EllipsoidQuery make(const std::array<std::string, 12>& f) {
@@ -238,6 +525,7 @@ BOOST_AUTO_TEST_CASE(reference_and_enclosures) {
         {"1e4", "2e4", "-3e3", "-5e3", "7e3", "9e3", "0", "0", "0", "3", "2", "1"},
     };
     int agreed = 0;
+    long cells = 0;
     for (std::size_t c = 0; c < cases.size(); ++c) {
         BOOST_TEST_CONTEXT("case " << c) {
             const EllipsoidQuery q = make(cases[c]);
@@ -255,7 +543,11 @@ BOOST_AUTO_TEST_CASE(reference_and_enclosures) {
                 rp.l[i] = alhazen_test::to_q(q.l[i]) - ctr;
                 if (rp.ax[i] > scale) scale = rp.ax[i];
             }
-            const std::array<M, 3> x = reference(rp);
+            const Reference ref = reference(rp);
+            check_bracket(ref, rp, q, r);
+            BOOST_REQUIRE(ref.box.ok);
+            const std::array<M, 3>& x = ref.x;
+            cells += ref.box.cells;
             bool ok = true;
             for (int i = 0; i < 3; ++i) {
                 // |ref - enclosure| <= 2^-80 scale.
@@ -282,8 +574,9 @@ BOOST_AUTO_TEST_CASE(reference_and_enclosures) {
             agreed += ok;
         }
     }
-    std::printf("reference (nested golden section, 256 bits): %d of %zu cases agree to 2^-80 relative\n", agreed,
-                cases.size());
+    std::printf("reference (proved bracket by branch and bound, %ld cells; nested golden section, 256 bits): "
+                "%d of %zu cases agree to 2^-80 relative\n",
+                cells, agreed, cases.size());
 }
 
 BOOST_AUTO_TEST_CASE(widths_up_to_10000_bits) {
@@ -374,7 +667,11 @@ BOOST_AUTO_TEST_CASE(light_at_infinity) {
                 mpfr_clear(n2);
             }
             (void)d2;
-            const std::array<M, 3> x = reference(rp);
+            for (std::size_t i = 0; i < 3; ++i) rp.dir[i] = alhazen_test::to_q(q.l[i]);
+            const Reference ref = reference(rp);
+            check_bracket(ref, rp, q, r);
+            BOOST_REQUIRE(ref.box.ok);
+            const std::array<M, 3>& x = ref.x;
             for (int i = 0; i < 3; ++i) {
                 M lo, hi, d, tol;
                 const mpq_class ctr = alhazen_test::to_q(q.center[i]);

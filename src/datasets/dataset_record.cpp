@@ -218,6 +218,25 @@ bool read_axes(const R& v, DatasetRecord& out, std::string& error) {
     return true;
 }
 
+}  // namespace
+
+bool family_matches_schema(Family f, std::uint64_t schema, std::string& error) {
+    const bool ell = is_ellipsoid_family(f);
+    if (ell && schema == static_cast<std::uint64_t>(dataset_schema_version))
+        return error = std::string("field 'family' '") + family_name(f) + "' is an ellipsoid family, but field 'schema' is " +
+                       std::to_string(dataset_schema_version) + " (spheres); ellipsoid records have schema " +
+                       std::to_string(ellipsoid_schema_version),
+               false;
+    if (!ell && schema == static_cast<std::uint64_t>(ellipsoid_schema_version))
+        return error = std::string("field 'family' '") + family_name(f) + "' is a sphere family, but field 'schema' is " +
+                       std::to_string(ellipsoid_schema_version) + " (ellipsoids); sphere records have schema " +
+                       std::to_string(dataset_schema_version),
+               false;
+    return true;
+}
+
+namespace {
+
 template <class R>
 bool record_from(const R& obj, DatasetRecord& out, std::string& error, bool want_enclosure) {
     if (!obj.is_object()) return error = "not a JSON object", false;
@@ -233,6 +252,7 @@ bool record_from(const R& obj, DatasetRecord& out, std::string& error, bool want
     const R fam = o.find(k_family);
     if (!fam || !fam.is_string() || !parse_family(fam.text(), out.key.family))
         return error = "field 'family' missing or unknown", false;
+    if (!family_matches_schema(out.key.family, schema, error)) return false;
     if (!json_vec(o, k_s, "s", out.query.s, error) || !json_vec(o, k_l, "l", out.query.l, error)) return false;
     if (schema == static_cast<std::uint64_t>(ellipsoid_schema_version)) {
         if (o.find(k_radius)) return error = "field 'radius' in a schema-2 (ellipsoid) record", false;
@@ -259,9 +279,11 @@ bool record_from(const R& obj, DatasetRecord& out, std::string& error, bool want
     for (std::size_t i = 0; i < fl.size(); ++i)
         if (!add_flag(fl.item(i).text(), out.classification.flags, error)) return false;
     if (out.classification.status != Status::reflects) return true;
-    if (out.classification.flags.has(Flag::undecided)) {  // no certified N (docs/ellipsoid.md §6): skipped like an error
-        out.error = true;
-        out.message = "undecided: the record has no certified N (docs/ellipsoid.md, \"Undecided\")";
+    if (out.classification.flags.has(Flag::undecided)) {
+        // No certified N (docs/ellipsoid.md §6), but a certified status and flags: verify checks
+        // those and reports N as not compared.
+        out.undecided = true;
+        out.n = {std::nan(""), std::nan(""), std::nan("")};
         return true;
     }
     if (!json_vec(o, k_n, "n", out.n, error)) return false;
@@ -394,6 +416,7 @@ bool CsvRecordParser::parse(std::string_view line, DatasetRecord& out, std::stri
     if (!parse_uint(cell("index"), out.key.index) || !parse_uint(cell("family_index"), out.key.family_index))
         return error = "bad index cells", false;
     if (!parse_family(cell("family"), out.key.family)) return error = "unknown family '" + cell("family") + "'", false;
+    if (!family_matches_schema(out.key.family, schema, error)) return false;  // CSV datasets are spheres (schema 1)
     static const char* axes[3] = {"x", "y", "z"};
     for (int i = 0; i < 3; ++i) {
         std::string a = axes[i];
@@ -424,6 +447,11 @@ bool CsvRecordParser::parse(std::string_view line, DatasetRecord& out, std::stri
     }
     if (!parse_flags(flag_list, out.classification.flags, error)) return false;
     if (out.classification.status != Status::reflects) return true;
+    if (out.classification.flags.has(Flag::undecided)) {  // as in the JSONL reader
+        out.undecided = true;
+        out.n = {std::nan(""), std::nan(""), std::nan("")};
+        return true;
+    }
     for (int i = 0; i < 3; ++i)
         if (!parse_double_text(cell(("n_" + std::string(axes[i])).c_str()), out.n[i])) return error = "bad n cell", false;
     return true;

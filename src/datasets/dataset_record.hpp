@@ -54,6 +54,9 @@ struct DatasetRecord {
     bool ellipsoid = false;  ///< schema 2: the body is the ellipsoid (query.center, axes)
     Point axes{Number(1.0), Number(1.0), Number(1.0)};
     bool error = false;  ///< "status":"error": the generator failed on this record
+    /// reflects with the flag `undecided` (docs/ellipsoid.md §6): the status and flags are certified,
+    /// N is not (n is NaN); verify checks the status and counts N as not compared
+    bool undecided = false;
     std::string message;
     Classification classification;
     std::array<double, 3> n{};  ///< valid when classification.status == reflects
@@ -61,6 +64,11 @@ struct DatasetRecord {
     std::array<Enclosure, 3> enclosure{};
     bool exact = false;
 };
+
+/// Returns true when family `f` belongs to a record or manifest of schema `schema`: the ellipsoid
+/// families (wgs84_*, ellipsoid_*) to schema 2, the sphere families to schema 1; otherwise false
+/// with `error` naming the fields and the reason.
+bool family_matches_schema(Family f, std::uint64_t schema, std::string& error);
 
 /// Appends the JSONL record of `r` (plus '\n') to `out`; with `axes` the
 /// schema-2 record of the ellipsoid (q.center, *axes).

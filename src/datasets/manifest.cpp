@@ -83,6 +83,29 @@ bool parse_manifest(std::string_view text, ManifestInfo& out, std::string& error
         return error = "unsupported schema version " + std::to_string(out.schema) + " (this version reads schemas " +
                        std::to_string(dataset_schema_version) + " and " + std::to_string(ellipsoid_schema_version) + ")",
                false;
+    // The families against the schema: schema 1 lists sphere families only; schema 2 (written
+    // when any family is an ellipsoid's) at least one ellipsoid family.  A name this version
+    // does not know is not checked here (the records name their families).
+    if (const JsonValue* fams = m.find("families"); fams && fams->is_array()) {
+        bool any_ellipsoid = false;
+        for (std::size_t i = 0; i < fams->items.size(); ++i) {
+            const JsonValue& item = fams->items[i];
+            const JsonValue* name = item.is_object() ? item.find("name") : nullptr;
+            Family f{};
+            if (!name || !name->is_string() || !parse_family(name->text, f)) continue;
+            any_ellipsoid = any_ellipsoid || is_ellipsoid_family(f);
+            if (is_ellipsoid_family(f) && out.schema == static_cast<std::uint64_t>(dataset_schema_version))
+                return error = "field 'families' item " + std::to_string(i + 1) + " '" + name->text +
+                               "' is an ellipsoid family, but field 'schema' is " +
+                               std::to_string(dataset_schema_version) + " (spheres); ellipsoid datasets have schema " +
+                               std::to_string(ellipsoid_schema_version),
+                       false;
+        }
+        if (!any_ellipsoid && !fams->items.empty() && out.schema == static_cast<std::uint64_t>(ellipsoid_schema_version))
+            return error = "field 'schema' is " + std::to_string(ellipsoid_schema_version) +
+                           " (ellipsoids), but field 'families' names no ellipsoid family",
+                   false;
+    }
     const JsonValue* fmt = m.find("format");
     if (!fmt || !fmt->is_string() || (fmt->text != "jsonl" && fmt->text != "csv"))
         return error = "field 'format' missing or not \"jsonl\" or \"csv\"", false;

@@ -198,12 +198,13 @@ void Verifier::add(const DatasetRecord& rec, std::string_view record_json, const
     };
     if (a.kind == Answer::Kind::missing) ++fr.missing;
     if (a.kind == Answer::Kind::unparsable) ++fr.unparsable;
+    if (rec.undecided) ++fr.n_not_compared, ++n_not_compared_;  // the status is checked below, N cannot be
     if (!correct(cert, a.kind)) {
         if (a.kind != Answer::Kind::missing && a.kind != Answer::Kind::unparsable) ++fr.misclassified;
         if (fr.misclassified_cases.size() < opt_.worst) fr.misclassified_cases.push_back(make_case(0, 0, 0));
         return;
     }
-    if (cert != Status::reflects) return;
+    if (cert != Status::reflects || rec.undecided) return;
     std::uint64_t u = 0;
     for (int i = 0; i < 3; ++i) u = std::max(u, ulp_distance(a.n[i], rec.n[i]));
     double err = 0;
@@ -298,9 +299,16 @@ std::string Verifier::summary_text() const {
                     std::to_string(m_order_) + " out of order, " + std::to_string(unparsable) + " unparsable\n";
     if (dataset_errors_)
         o += "dataset records without a certified answer (skipped): " + std::to_string(dataset_errors_) + "\n";
+    if (n_not_compared_)
+        o += "dataset records whose certified N is undecided (status checked, N not compared): " +
+             std::to_string(n_not_compared_) + "\n";
     if (!program_.text.empty()) o += program_.text + "\n";
     const std::vector<std::string> reasons = failure_reasons();
-    o += std::string("result: ") + (reasons.empty() ? "PASS" : "FAIL") + "\n";
+    o += std::string("result: ") + (reasons.empty() ? "PASS" : "FAIL");
+    if (n_not_compared_)
+        o += " (N not compared on " + plural(n_not_compared_, "record", "records") +
+             " whose certified N is undecided; only their status was checked)";
+    o += "\n";
     for (const auto& r : reasons) o += "reason: " + r + "\n";
     return o;
 }
@@ -463,9 +471,13 @@ std::string Verifier::json_report(const std::string& impl) const {
         cases(f.worst);
         j += "],\"misclassified_cases\":[";
         cases(f.misclassified_cases);
-        j += "]}";
+        j += "]";
+        if (f.n_not_compared) j += ",\"n_not_compared\":" + u(f.n_not_compared);  // only then: the bytes of before
+        j += "}";
     }
-    j += "]}\n";
+    j += "]";
+    if (n_not_compared_) j += ",\"n_not_compared\":" + u(n_not_compared_);
+    j += "}\n";
     return j;
 }
 

@@ -124,6 +124,7 @@ struct FamilyReport {
     std::uint64_t records = 0;
     std::array<std::array<std::uint64_t, 6>, 3> confusion{};  ///< [certified status][answer kind]
     std::uint64_t misclassified = 0, missing = 0, unparsable = 0, over_ulps = 0, over_norm_ulps = 0, over_error = 0;
+    std::uint64_t n_not_compared = 0;  ///< records whose certified N is undecided: status checked, N not compared
     UlpHistogram ulps;
     UlpHistogram norm;         ///< ceil(norm ulps)
     double max_norm_ulps = 0;  ///< exact maximum (not rounded up)
@@ -157,6 +158,9 @@ public:
     std::string summary_text() const;
     const std::vector<FamilyReport>& families() const noexcept { return fams_; }
     std::uint64_t dataset_errors() const noexcept { return dataset_errors_; }
+    /// Records whose certified N is undecided (DatasetRecord::undecided): their status was
+    /// checked, their N could not be compared.
+    std::uint64_t n_not_compared() const noexcept { return n_not_compared_; }
     const VerifyOptions& options() const noexcept { return opt_; }
 
     /// Returns the human-readable report (tables per family, worst cases),
@@ -170,6 +174,7 @@ private:
     VerifyOptions opt_;
     std::vector<FamilyReport> fams_;
     std::uint64_t dataset_errors_ = 0;
+    std::uint64_t n_not_compared_ = 0;
     bool have_match_ = false;
     std::uint64_t m_lines_ = 0, m_extra_ = 0, m_dup_ = 0, m_contra_ = 0, m_order_ = 0, m_mixed_ = 0, m_unparsable_ = 0,
                   m_too_long_ = 0, m_ignored_ = 0;

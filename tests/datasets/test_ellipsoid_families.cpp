@@ -324,8 +324,22 @@ BOOST_AUTO_TEST_CASE(formats_and_bad_records) {
     bad("\"axes\":", "\"radius\":\"0x1p+0\",\"axes\":", "field 'radius' in a schema-2 (ellipsoid) record");
     bad("\"axes\":", "\"saxes\":", "field 'axes' missing");
     bad("\"schema\":2", "\"schema\":3", "unsupported schema version 3");
-    // An undecided record (docs/ellipsoid.md §6: no certified N) reads as a record without an
-    // answer, which verify skips like an error record.
+    // The schema against the family: a sphere-schema record naming an ellipsoid family (and the
+    // converse, a sphere family in a schema-2 record) is rejected, naming the fields.
+    bad("\"schema\":2", "\"schema\":1", "field 'family' '");
+    bad("\"schema\":2", "\"schema\":1", "is an ellipsoid family, but field 'schema' is 1 (spheres)");
+    {
+        const auto fam = good.find("\"family\":\"");
+        BOOST_REQUIRE(fam != std::string::npos);
+        const auto end = good.find('"', fam + 10);
+        std::string line = good;
+        line.replace(fam, end + 1 - fam, "\"family\":\"gnss_leo\"");
+        std::string e;
+        BOOST_TEST(!parse_record_jsonl(line, rec, e));
+        BOOST_TEST(has(e, "field 'family' 'gnss_leo' is a sphere family, but field 'schema' is 2 (ellipsoids)"), e);
+    }
+    // An undecided record (docs/ellipsoid.md §6: no certified N) reads as a reflecting record
+    // whose status and flags are certified and whose N is not (verify checks the status).
     std::string und;
     for (const auto& l : lines)
         if (l.find("\"status\":\"reflects\",\"flags\":[]") != std::string::npos) und = l;
@@ -335,6 +349,54 @@ BOOST_AUTO_TEST_CASE(formats_and_bad_records) {
     const auto n0 = und.find("\"n\":["), n1 = und.find("]", n0);
     und.replace(n0, n1 + 1 - n0, "\"n\":[\"NaN\",\"NaN\",\"NaN\"]");
     BOOST_TEST(parse_record_jsonl(und, rec, err), err);
-    BOOST_TEST(rec.error);
-    BOOST_TEST(has(rec.message, "undecided"));
+    BOOST_TEST(!rec.error);
+    BOOST_TEST(rec.undecided);
+    BOOST_TEST(int(rec.classification.status) == int(Status::reflects));
+    BOOST_TEST(std::isnan(rec.n[0]));
+}
+
+// verify never passes an undecided record unchecked (docs/datasets.md, "verify"): its status is
+// compared with the answer's (a wrong status fails), its N is counted as not compared, and the
+// verdict line says so.
+BOOST_AUTO_TEST_CASE(verify_checks_undecided_records) {
+    std::vector<std::string> lines;
+    const auto recs = read_records(dataset(), &lines);
+    std::size_t k = 0;
+    while (k < lines.size() && lines[k].find("\"status\":\"reflects\",\"flags\":[]") == std::string::npos) ++k;
+    BOOST_REQUIRE(k < lines.size());
+    std::string und = lines[k];
+    und.replace(und.find("\"flags\":[]"), 10, "\"flags\":[\"undecided\"]");
+    const auto n0 = und.find("\"n\":["), n1 = und.find("]", n0);
+    und.replace(n0, n1 + 1 - n0, "\"n\":[\"NaN\",\"NaN\",\"NaN\"]");
+    std::string data, right, wrong;
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+        data += (i == k ? und : lines[i]) + "\n";
+        const DatasetRecord& rec = recs[i];
+        const std::string idx = std::to_string(rec.key.index);
+        std::string a = idx + " " + to_string(rec.classification.status);
+        if (rec.classification.status == Status::reflects)
+            a += " " + hex(rec.n[0]) + " " + hex(rec.n[1]) + " " + hex(rec.n[2]);
+        right += a + "\n";
+        wrong += (i == k ? idx + " shadowed" : a) + "\n";
+    }
+    const std::string pd = test_dir().file("undecided.jsonl"), pr = test_dir().file("undecided_right.txt"),
+                      pw = test_dir().file("undecided_wrong.txt");
+    alhazen_test::write_file(pd, data);
+    alhazen_test::write_file(pr, right);
+    alhazen_test::write_file(pw, wrong);
+    // A wrong status on the undecided record: caught (it used to be skipped: PASS).
+    auto w = run_cli({"verify", pd, "--results", pw, "--max-misclassified", "0", "--quiet"});
+    BOOST_TEST(w.code == 1, w.out);
+    BOOST_TEST(has(w.out, "1 answer is misclassified"), w.out);
+    // The right status: PASS, saying that N was not compared there.
+    auto r = run_cli({"verify", pd, "--results", pr, "--quiet"});
+    BOOST_TEST(r.code == 0, r.out);
+    BOOST_TEST(has(r.out, "dataset records whose certified N is undecided (status checked, N not compared): 1"), r.out);
+    BOOST_TEST(has(r.out, "result: PASS (N not compared on 1 record whose certified N is undecided"), r.out);
+    BOOST_TEST(has(r.out, "answers: " + std::to_string(lines.size()) + " records"), r.out);
+    // A built-in answers it too (its status checked), and the JSON report counts it.
+    const std::string pj = test_dir().file("undecided_report.json");
+    auto b = run_cli({"verify", pd, "--implementation", "fast", "--report-json", pj, "--quiet"});
+    BOOST_TEST(b.code == 0, b.out);
+    BOOST_TEST(has(alhazen_test::slurp_file(pj), "\"n_not_compared\":1}\n"));
 }

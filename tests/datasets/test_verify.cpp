@@ -661,6 +661,14 @@ BOOST_AUTO_TEST_CASE(check_manifest_rejects_what_it_cannot_check) {
     r = with("\"schema\": 1", "\"schema\": 99");
     BOOST_TEST(r.code == 2);
     BOOST_TEST(has(r.err, "unsupported schema version 99"), r.err);
+    // The families against the schema: an ellipsoid family in a schema-1 manifest, and a
+    // schema-2 manifest naming no ellipsoid family, are rejected naming the fields.
+    r = with("\"name\": \"pole\"", "\"name\": \"wgs84_leo\"");
+    BOOST_TEST(r.code == 2);
+    BOOST_TEST(has(r.err, "field 'families' item 1 'wgs84_leo' is an ellipsoid family, but field 'schema' is 1"), r.err);
+    r = with("\"schema\": 1", "\"schema\": 2");
+    BOOST_TEST(r.code == 2);
+    BOOST_TEST(has(r.err, "field 'schema' is 2 (ellipsoids), but field 'families' names no ellipsoid family"), r.err);
     r = with("xxh3_64", "md5");
     BOOST_TEST(r.code == 2);
     BOOST_TEST(has(r.err, "unknown checksum algorithm \"md5\""), r.err);

@@ -8,8 +8,10 @@
 //     buffer at once gives (records, errors, lines, line numbers);
 //   - every returned line is at most line_limit bytes, line numbers ascend;
 //   - an accepted JSONL record written back by append_record_jsonl /
-//     append_error_record_jsonl parses to the same key, query (bitwise),
-//     status, flags and N (bitwise): the reader and the writer agree;
+//     append_error_record_jsonl (with its semi-axes when it is a schema-2
+//     ellipsoid record) parses to the same key, query (bitwise), semi-axes
+//     (exact text), status, flags, undecided and N (bitwise): the reader and
+//     the writer agree;
 //   - a value parse_double_text accepts is finite, and its "%a" and
 //     "%.17g" spellings read back to the same double (bitwise).
 #include <cmath>
@@ -46,7 +48,12 @@ bool same_record(const DatasetRecord& a, const DatasetRecord& b) {
         if (!same_bits(a.query.s[i], b.query.s[i]) || !same_bits(a.query.l[i], b.query.l[i]) ||
             !same_bits(a.query.center[i], b.query.center[i]))
             return false;
-    if (!same_bits(a.query.radius, b.query.radius) || a.error != b.error) return false;
+    if (!same_bits(a.query.radius, b.query.radius) || a.error != b.error || a.ellipsoid != b.ellipsoid ||
+        a.undecided != b.undecided)
+        return false;
+    if (a.ellipsoid)
+        for (int i = 0; i < 3; ++i)
+            if (a.axes[i].exact_text() != b.axes[i].exact_text()) return false;
     if (a.error) return true;
     if (a.classification.status != b.classification.status || a.classification.flags != b.classification.flags)
         return false;
@@ -108,16 +115,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const Item& it : whole) {
         if (!it.ok || it.line.empty() || it.line[0] != '{') continue;
         // Round trip through the writer.
+        // (A schema-2 record is written back with its semi-axes: schema 2 again.)
         std::string out;
+        const Point* axes = it.rec.ellipsoid ? &it.rec.axes : nullptr;
         if (it.rec.error) {
-            append_error_record_jsonl(out, it.rec.key, it.rec.query, it.rec.message);
+            append_error_record_jsonl(out, it.rec.key, it.rec.query, it.rec.message, axes);
         } else {
             Result r;
             r.classification = it.rec.classification;
             r.n = it.rec.n;
             r.enclosure = it.rec.enclosure;
             r.n_exact = it.rec.exact;
-            append_record_jsonl(out, it.rec.key, it.rec.query, r);
+            append_record_jsonl(out, it.rec.key, it.rec.query, r, axes);
         }
         if (out.empty() || out.back() != '\n') fail(target, "the writer did not end the record with a newline");
         out.pop_back();

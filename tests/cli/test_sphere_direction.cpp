@@ -368,6 +368,20 @@ BOOST_AUTO_TEST_CASE(sphere_forms_equal_ellipsoid_records) {
     BOOST_TEST(reflecting > 40);
     const Run a = run("classify --L-is-direction", sphere), b = run("classify --ellipsoid 1,1,1 --L-is-direction", ell);
     BOOST_TEST((a.out == b.out));
+    {  // --derived-enclosure (certified enclosures of the derived quantities) on 20 records
+        std::string s20, e20;
+        std::istringstream si(sphere), ei(ell);
+        std::string l;
+        for (int m = 0; m < 20 && std::getline(si, l); ++m) s20 += l + "\n";
+        for (int m = 0; m < 20 && std::getline(ei, l); ++m) e20 += l + "\n";
+        const Run c = run("solve --L-is-direction --derived-enclosure", s20),
+                  d = run("solve --ellipsoid 1,1,1 --L-is-direction --derived-enclosure", e20);
+        BOOST_TEST(c.code == 0);
+        BOOST_TEST((c.out == d.out));
+        int with = 0;
+        for (const std::string& x : lines(c.out)) with += has(x, "\"derived_enclosure\":{");
+        BOOST_TEST(with > 10);
+    }
     std::printf("sphere --L-is-direction vs --ellipsoid R,R,R: %zu records (%d reflecting) x 3 paths x 2 formats\n",
                 recs.size(), reflecting);
 }

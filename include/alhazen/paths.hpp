@@ -67,7 +67,7 @@ void solve_fast_soa(const FastSoaInput& in, const FastSoaOutput& out);
 /// Why a certified answer needed the exact path: the step that failed
 /// (docs/paths.md, "Certified path"); CertifiedStats::fallback_by_reason.
 enum class FallbackReason : std::uint8_t {
-    options,         ///< want_algebraic or bits > 100: exact by design
+    options,         ///< want_algebraic or bits > 1000: exact by design
     scaling,         ///< the differences cannot be scaled exactly into range
     closed_form,     ///< parallel / grazing / pole: a magnitude guard, the rounding test, the
                      ///< irrationality proof or the enclosure width declined
@@ -92,9 +92,11 @@ struct CertifiedStats {
     std::uint64_t solve_fallbacks = 0;     ///< answers that needed the exact path
     std::uint64_t non_double_inputs = 0;   ///< queries with a non-binary64 input (always exact)
     std::uint64_t expansion_classified = 0;  ///< classifications decided by the expansions
-    /// (ellipsoid) answers the filter finished in MPFR from its own double-double point when its
-    /// double-double certificate, rounding or enclosure width declined (docs/ellipsoid.md §9
-    /// step 6); not fallbacks: solve_fallbacks counts only the queries that ran the whole MPFR path.
+    /// answers finished in MPFR from the floating-point certificate when its rounding test or
+    /// enclosure width declined (sphere: from the certified box, docs/paths.md "Certified path"
+    /// step 8; ellipsoid: from the filter's double-double point, docs/ellipsoid.md §9 step 6, also
+    /// when its certificate declined); not fallbacks: solve_fallbacks counts only the queries
+    /// that ran the whole exact / MPFR path.
     std::uint64_t continued = 0;
     /// solve_fallbacks by the step that failed (index: FallbackReason); they sum to solve_fallbacks.
     std::array<std::uint64_t, fallback_reason_count> fallback_by_reason{};

@@ -139,14 +139,15 @@ std::string json_row(const Row& r) {
                   "\"certified_ns\": %.1f, \"exact_ns\": %.0f, \"fallback_rate\": %.3e, "
                   "\"fast_speedup_2t\": %.3f, \"certified_speedup_2t\": %.3f, \"fast_over_seed\": %.3f, "
                   "\"fast_batch_over_seed\": %.3f, \"certified_over_fast\": %.3f, \"queries\": %llu, "
-                  "\"classify_fallbacks\": %llu, \"expansion_classified\": %llu, \"fallback_by_reason\": {%s}, "
+                  "\"classify_fallbacks\": %llu, \"expansion_classified\": %llu, \"continued\": %llu, \"fallback_by_reason\": {%s}, "
                   "\"fast_ulp_med_p99_max\": \"%s\", \"fast_misclassified\": %ld, \"seed_ulp_med_p99_max\": \"%s\", "
                   "\"seed_misclassified\": %ld, \"targets_missed\": \"%s\"}\n",
                   datasets::family_name(r.family), r.seed_ns, r.fast_ns, r.fast_batch_ns, r.cert_ns, r.exact_ns,
                   r.fallback, r.fast_xT, r.cert_xT, r.fast_ns / r.seed_ns, r.fast_batch_ns / r.seed_ns,
                   r.cert_ns / r.fast_ns, static_cast<unsigned long long>(r.stats.queries),
                   static_cast<unsigned long long>(r.stats.classify_fallbacks),
-                  static_cast<unsigned long long>(r.stats.expansion_classified), reasons.c_str(), r.fast_ulp.c_str(),
+                  static_cast<unsigned long long>(r.stats.expansion_classified),
+                  static_cast<unsigned long long>(r.stats.continued), reasons.c_str(), r.fast_ulp.c_str(),
                   r.fast_mis, r.seed_ulp.c_str(), r.seed_mis, r.missed.c_str());
 }
 
@@ -312,9 +313,11 @@ int run(int argc, char** argv) {
     if (text && write_ok && !rows.empty()) {
         emit("\ncertified fallbacks by reason (the step that failed; docs/paths.md, \"Certified path\"):\n");
         for (const Row& r : rows)
-            if (r.stats.solve_fallbacks || r.stats.classify_fallbacks || r.stats.expansion_classified)
-                emit(format("  %-21s solve: %s; classify: GMP %llu, expansions %llu\n", datasets::family_name(r.family),
-                            reasons_text(r.stats).c_str(), static_cast<unsigned long long>(r.stats.classify_fallbacks),
+            if (r.stats.solve_fallbacks || r.stats.classify_fallbacks || r.stats.expansion_classified || r.stats.continued)
+                emit(format("  %-21s solve: %s; continued in MPFR: %llu; classify: GMP %llu, expansions %llu\n",
+                            datasets::family_name(r.family), reasons_text(r.stats).c_str(),
+                            static_cast<unsigned long long>(r.stats.continued),
+                            static_cast<unsigned long long>(r.stats.classify_fallbacks),
                             static_cast<unsigned long long>(r.stats.expansion_classified)));
         // The table-wide targets (the rows), each with the measured figure.
         std::vector<double> gen_cert, gen_exact;

@@ -17,7 +17,10 @@
 //   - otherwise the kernel's approximation, the certificate (krawczyk.hpp),
 //     the irrationality proof (irrationality.hpp: y* irrational, so N is not
 //     reported exactly by the exact path), a rounding test per coordinate,
-//     and enclosures of width <= 2^-bits; any failure: the exact path.
+//     and enclosures of width <= 2^-bits; a coordinate whose rounding test or
+//     enclosure width declines is continued in MPFR from the certified box
+//     (continuation.hpp; counted in CertifiedStats::continued); any other
+//     failure, or a decline of the continuation: the exact path.
 // Rounding test: with the enclosure v in [c - r, c + r] and n = RN(c), the
 // exact path's RN(v) equals n when |v - n| < half the smaller gap from n to
 // its neighbours (ties impossible: strict).  A coordinate with S_i = L_i = C_i
@@ -36,6 +39,7 @@
 #include "alhazen/alhazen.hpp"
 #include "core/exact_number.hpp"
 #include "core/number_text.hpp"
+#include "paths/continuation.hpp"
 #include "paths/degenerate.hpp"
 #include "paths/endpoints.hpp"
 #include "paths/filters.hpp"
@@ -50,8 +54,9 @@ namespace paths {
 
 namespace {
 
-/// The largest bits the double-double certificate serves.
-constexpr int certified_max_bits = 100;
+/// The largest bits the certified path serves: the double-double enclosures up to ~100, the
+/// continuation in MPFR (continuation.hpp) beyond.
+constexpr int certified_max_bits = 1000;
 
 // The rounding test: sets n = RN(v) when certain (interval.hpp).
 bool rounded(const DI& v, double& n) { return di_round_nearest(v, n); }
@@ -124,21 +129,44 @@ ALHAZEN_INLINE Result certified_kernel(const Query& query, const DoubleQuery& q,
     if (!rf.converged) return exact_fallback(query, opt, st, FallbackReason::convergence);
     CertifiedN cn;
     if (!certify_root<F>(q, e, fv.up, rf.x, rf.y, cn)) return exact_fallback(query, opt, st, FallbackReason::certificate);
+    // Rounding and enclosures per coordinate; a coordinate the double-double enclosure does not
+    // decide (rounding) or serve (width, range) is continued in MPFR from the certified box
+    // (continuation.hpp) once y* is proved irrational.
+    std::array<bool, 3> redo_round{}, redo_enclosure{};
+    bool redo = false;
+    FallbackReason redo_why = FallbackReason::enclosure;
     for (int i = 0; i < 3; ++i) {
         if (e.s[i].h == 0.0 && e.s[i].l == 0.0 && e.l[i].h == 0.0 && e.l[i].l == 0.0) {
             res.n[i] = q.center[i] + 0.0;  // N_i = C_i exactly (an exact 0 is +0)
             if (opt.want_enclosure) res.enclosure[i].lo = res.enclosure[i].hi = core::double_endpoint(q.center[i]);
             continue;
         }
-        if (!rounded(cn.n[i], res.n[i])) return exact_fallback(query, opt, st, FallbackReason::rounding);
+        if (!rounded(cn.n[i], res.n[i])) {
+            redo = redo_round[i] = redo_enclosure[i] = true;
+            if (redo_why == FallbackReason::enclosure) redo_why = FallbackReason::rounding;
+            continue;
+        }
         if (opt.want_enclosure) {
             if (!(2.0 * cn.n[i].r <= std::ldexp(1.0, -(opt.bits + 1))) ||
                 !endpoints(cn.n[i], -(opt.bits + 3), res.enclosure[i].lo, res.enclosure[i].hi))
-                return exact_fallback(query, opt, st, FallbackReason::enclosure);
+                redo = redo_enclosure[i] = true;
         }
     }
-    // y* irrational: the exact path reports an interval answer (n_exact false).
-    if (!quartic_has_no_rational_root(q)) return exact_fallback(query, opt, st, FallbackReason::irrationality);
+    // y* irrational: the exact path reports an interval answer (n_exact false).  A tangent line
+    // LS (G = 0, decided exactly by the expansions) makes y_T a rational root of r: then the
+    // cofactor r / (y - y_T) is tested instead (irrationality.hpp).
+    // Classified by the expansions (the bounds left a sign undecided, as at G = 0): the tangent
+    // test first (the modular test of r fails on all 30 primes there, the costly way).
+    const bool irrational = why == FilterReason::expansion
+                                ? tangent_line_root_irrational(q) || quartic_has_no_rational_root(q)
+                                : quartic_has_no_rational_root(q) || tangent_line_root_irrational(q);
+    if (!irrational) return exact_fallback(query, opt, st, FallbackReason::irrationality);
+    if (redo) {
+        const CertifiedBox box{rf.x, rf.y, cn.xs, cn.ys};
+        if (!continue_in_mpfr(q, e, fv.up, box, opt.bits, opt.want_enclosure, redo_round, redo_enclosure, res))
+            return exact_fallback(query, opt, st, redo_why);
+        if (st) ++st->continued;
+    }
     res.n_exact = false;
     return res;
 }

@@ -105,6 +105,7 @@ Uncertain<FpClassification> classify_expansions(const DoubleQuery& q) noexcept {
     const int s_amb = sgn(exp_sub<64>(A, B), ok);  // A - B: B < A iff > 0
     const int s_kmb = sgn(exp_sub<64>(K, B), ok);  // K - B: B < K iff > 0
     if (!ok) return U::undecided();
+    out.tangent_line = G == 0;
     if (s_amb > 0 && s_kmb > 0 && G < 0) {
         out.cls.status = Status::shadowed;
         return U::certain(out);

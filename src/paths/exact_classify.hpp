@@ -47,6 +47,7 @@ enum class FpKind : std::uint8_t {
 struct FpClassification {
     Classification cls;
     FpKind kind = FpKind::none;
+    bool tangent_line = false;  ///< G = 0: the line LS is tangent to the sphere (set when G was decided)
 };
 
 /// Returns the exact classification of q (equal to classify(to_query(q)))

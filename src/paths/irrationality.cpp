@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "core/modular.hpp"
+#include "paths/exact_classify.hpp"
 
 namespace alhazen::paths {
 
@@ -173,16 +174,22 @@ bool no_root_table(const Tables& t, std::size_t k, unsigned p, const Inv4& v) {
     return (t.bits[k][idx >> 6] >> (idx & 63)) & 1u;
 }
 
-// Direct test for a larger prime: homogeneous coefficients, root search.
-bool no_root_direct(const DoubleQuery& q, u64 p) {
+// The homogeneous coefficients c[0..4] of R^6 r modulo the prime p, and the invariants.
+Inv4 quartic_mod(const DoubleQuery& q, u64 p, u64 c[5]) {
     const Inv4 v = invariants(q, p, [p](double x) { return residue_direct(x, p); });
     const u64 R4 = v.R2 * v.R2 % p, AK = v.A * v.K % p, D = (AK + p - v.B * v.B % p) % p;
-    u64 c[5];
     c[4] = 4 * (v.K * D % p) % p;
     c[3] = (p - 4 * (v.R2 * D % p) % p) % p;
     c[2] = (R4 * ((v.A + 2 * v.B + v.K) % p) % p + p - 4 * (v.R2 * AK % p) % p) % p;
     c[1] = 2 * (R4 * ((v.A + p - v.B) % p) % p) % p;
     c[0] = R4 * ((v.A + p - v.R2) % p) % p;
+    return v;
+}
+
+// Direct test for a larger prime: homogeneous coefficients, root search.
+bool no_root_direct(const DoubleQuery& q, u64 p) {
+    u64 c[5];
+    quartic_mod(q, p, c);
     return core::no_root_mod(c, 5, p);
 }
 
@@ -199,6 +206,30 @@ bool quartic_has_no_rational_root(const DoubleQuery& q) noexcept {
         if (no_root_table(t, k++, p, v2)) return true;
     for (unsigned p : core::small_primes)  // the primes above 47 (P1, P2 hold the rest)
         if (p > P2[sizeof P2 / sizeof P2[0] - 1] && no_root_direct(q, p)) return true;
+    return false;
+}
+
+}  // namespace alhazen::paths
+
+namespace alhazen::paths {
+
+bool tangent_line_root_irrational(const DoubleQuery& q) noexcept {
+    const Uncertain<FpClassification> cls = classify_expansions(q);
+    if (!cls.is_certain() || !cls.get_certain().tangent_line) return false;
+    for (unsigned p : core::small_primes) {
+        u64 c[5];
+        const Inv4 v = quartic_mod(q, p, c);
+        const u64 dd = (v.A + v.K + 2 * (p - v.B)) % p;  // |S - L|^2 = A - 2B + K
+        if (dd == 0) continue;
+        const u64 yt = (v.A + p - v.B) % p * powmod(dd, p - 2, p) % p;  // y_T = (A - B)/(A - 2B + K)
+        u64 g[4];  // r = (y - y_T) g: synthetic division modulo p
+        g[3] = c[4];
+        g[2] = (c[3] + yt * g[3]) % p;
+        g[1] = (c[2] + yt * g[2]) % p;
+        g[0] = (c[1] + yt * g[1]) % p;
+        if ((c[0] + yt * g[0]) % p != 0) return false;  // y_T is not a root: G != 0, nothing proved
+        if (core::no_root_mod(g, 4, p)) return true;
+    }
     return false;
 }
 

@@ -33,6 +33,7 @@ namespace alhazen::paths {
 /// A certified enclosure of N: coordinate i lies in [n[i].m - n[i].r, n[i].m + n[i].r].
 struct CertifiedN {
     std::array<DI, 3> n;
+    Iv xs, ys;  ///< the solution's (x, y) lies in this box (the certified K(X))
 };
 
 /// Returns true and the enclosure of N when the certificate (1-4 above)
@@ -116,6 +117,8 @@ ALHAZEN_INLINE bool certify_root(const DoubleQuery& q, const ExactDiffs& e, doub
             !iv_sign(nlv).is(Sign::positive) || !certainly_nonzero(iv_sign(den)) || !certainly_nonzero(iv_sign(detJ)))
             return false;
 
+        out.xs = xs;
+        out.ys = ys;
         // N_i = C_i + up (N_i(m) + (x - xm) s_i + (y - ym) l_i).
         for (int i = 0; i < 3; ++i) {
             const Iv si{e.s[i].h, std::fabs(e.s[i].l)}, li{e.l[i].h, std::fabs(e.l[i].l)};

@@ -1,0 +1,51 @@
+// alhazen paths — the certified path's continuation in MPFR (docs/paths.md, "Certified path",
+// step 8): when the double-double certificate holds but a coordinate's enclosure is wider than
+// 2^-bits (huge |N|: 2^-bits absolute needs log2|N| + bits significant bits) or its rounding
+// test declines, the solution is refined from the certified box instead of running the whole
+// exact path.
+//
+// Method, on the scaled system F = (F1, F2) of krawczyk.hpp (F1 = |x s + y l|^2 - R^2,
+// F2 = 2 y (N.l) + R^2 (x - y - 1), s, l the exact scaled differences):
+//  1. Newton's method in MPFR (approximations only) from the double-double point, the
+//     precision doubling with the accuracy, until the last step is below 2^-(target + 8),
+//     target = bits + 7 + log2(up) (the absolute accuracy of x, y that N needs);
+//  2. Krawczyk's test at that point m with X = m + [-rho, rho]^2 (rho <= 2^-(target+1)):
+//     F(m) is evaluated in MPFR at precision pf in round to nearest with the a priori bound
+//     |F^(m) - F(m)| <= 16 u perm (u = 2^-pf; perm: the same expression on absolute values;
+//     at most 11 roundings per term, gamma_11 <= 16 u), the rest in MPFR intervals (outward
+//     rounding) at 128 bits: K(X) - m = -Y F(m) + (I - Y J(X)) [-rho, rho]^2 strictly inside
+//     [-rho, rho]^2 proves a zero of F in X, inside m + K(X) - m;
+//  3. that zero is the solution: m + (K(X) - m) must lie inside the double-double certified
+//     box (krawczyk.hpp), which holds exactly one zero of F, the solution;
+//  4. N_i = C_i + up (x s_i + y l_i) as a midpoint in MPFR at pN >= log2|N_i| + bits + 12 bits
+//     (round to nearest, error <= 8 u (|C_i| + 2 up P_i), P_i = |mx s_i| + |my l_i|) plus the
+//     box's contribution up ((x - mx) s_i + (y - my) l_i) in intervals; the rounding test
+//     RN(lo) = RN(hi) (both nonzero); the endpoints rounded outward to 2^-(bits+3) of their
+//     binade's grid (at least 8 bits) and written in MPFR's "%Ra" form, width <= 2^-bits.
+// When the double-double box alone is already narrow enough (large |C| with a small sphere:
+// extreme_offset), steps 1-3 are skipped and step 4 runs on that box.
+// Any failed step returns false: the caller runs the exact path (its reason counted).
+#pragma once
+
+#include <array>
+
+#include "alhazen/types.hpp"
+#include "paths/interval.hpp"
+#include "paths/kernel.hpp"
+
+namespace alhazen::paths {
+
+/// The certified path's solution box: the double-double point (x, y) and the box xs x ys
+/// proved to contain the solution (the unique zero of F in a larger box; krawczyk.hpp).
+struct CertifiedBox {
+    DD x, y;
+    Iv xs, ys;
+};
+
+/// Sets res.n[i] (when round[i]) and res.enclosure[i] (when want_enclosure and enclose[i])
+/// for the coordinates asked; false when a step declines (res may be partly set).
+bool continue_in_mpfr(const DoubleQuery& q, const ExactDiffs& e, double up, const CertifiedBox& box, int bits,
+                      bool want_enclosure, const std::array<bool, 3>& round, const std::array<bool, 3>& enclose,
+                      Result& res);
+
+}  // namespace alhazen::paths

@@ -74,10 +74,11 @@ Result exact_fallback(const Query& q, const SolveOptions& opt, CertifiedStats* s
 // by closed_facts) as enclosures; false when a step declines.
 template <bool F>
 ALHAZEN_INLINE bool closed_answer(const DoubleQuery& q, const FilterValues& fv, ClosedKind ck, const SolveOptions& opt,
-                                  Result& res) {
+                                  Result& res, bool& continued) {
     ClosedN cn;
     ClosedFacts facts;
-    if (!closed_form_n<F>(q, exact_diffs(q, 1.0 / fv.up), fv.up, ck, cn) || !round_closed(q, ck, cn, res.n) ||
+    const ExactDiffs e = exact_diffs(q, 1.0 / fv.up);
+    if (!closed_form_n<F>(q, e, fv.up, ck, cn) || !round_closed(q, ck, cn, res.n) ||
         !closed_facts(q, ck, cn, opt.want_enclosure, facts))
         return false;
     res.n_exact = facts.rational[0] && facts.rational[1] && facts.rational[2];
@@ -87,7 +88,10 @@ ALHAZEN_INLINE bool closed_answer(const DoubleQuery& q, const FilterValues& fv, 
             res.enclosure[i].lo = res.enclosure[i].hi = facts.text[i];
         } else if (!(2.0 * cn.n[i].r <= std::ldexp(1.0, -(opt.bits + 1))) ||
                    !endpoints(cn.n[i], -(opt.bits + 3), res.enclosure[i].lo, res.enclosure[i].hi)) {
-            return false;
+            // Too wide for 2^-bits (large |N|, or bits > 100): the same formula in MPFR.
+            if (!closed_form_enclosure(q, e, fv.up, ck, i, opt.bits, res.enclosure[i].lo, res.enclosure[i].hi))
+                return false;
+            continued = true;
         }
     }
     return true;
@@ -117,7 +121,11 @@ ALHAZEN_INLINE Result certified_kernel(const Query& query, const DoubleQuery& q,
         ClosedKind ck;  // parallel, grazing, pole: closed forms (degenerate.hpp)
         if (!fv.ok) return exact_fallback(query, opt, st, FallbackReason::scaling);
         if (!closed_kind_of(fl, ck)) return exact_fallback(query, opt, st, FallbackReason::other_flag);
-        if (closed_answer<F>(q, fv, ck, opt, res)) return res;
+        bool continued = false;
+        if (closed_answer<F>(q, fv, ck, opt, res, continued)) {
+            if (st && continued) ++st->continued;
+            return res;
+        }
         return exact_fallback(query, opt, st, FallbackReason::closed_form);
     }
     if (!fv.ok) return exact_fallback(query, opt, st, FallbackReason::scaling);

@@ -288,7 +288,94 @@ bool finish(const DoubleQuery& q, const ExactDiffs& e, double up, mpfr_srcptr mx
     return true;
 }
 
+// An outward enclosure of the double-double v at z's precision.
+void iv_dd(core::Ival& z, DD v) {
+    mpfr_set_d(z.lo, v.h, MPFR_RNDD);
+    mpfr_add_d(z.lo, z.lo, v.l, MPFR_RNDD);
+    mpfr_set_d(z.hi, v.h, MPFR_RNDU);
+    mpfr_add_d(z.hi, z.hi, v.l, MPFR_RNDU);
+}
+
 }  // namespace
+
+bool closed_form_enclosure(const DoubleQuery& q, const ExactDiffs& e, double up, ClosedKind kind, int i, int bits,
+                           Endpoint& lo, Endpoint& hi) {
+    using core::Ival;
+    if (kind == ClosedKind::grazing || !e.exact || !(e.r >= 0x1p-400) || !(up >= 0x1p-1000 && up <= 0x1p1000) ||
+        bits < 1 || bits > 1000 || i < 0 || i > 2)
+        return false;
+    const int k = std::ilogb(up);
+    const double c = q.center[i];
+    const long ec = c == 0.0 ? LONG_MIN / 4 : std::ilogb(c) + 1;
+    const long E = std::max(ec, static_cast<long>(k) + 2);  // |N_i| <= |C_i| + up R < 2^E
+    const mpfr_prec_t p = static_cast<mpfr_prec_t>(std::max<long>(64, E + bits + 24));
+    Ival v(p), t1(p), t2(p), t3(p), r(p), a(p), b(p), si(p), li(p), sj(p), lj(p);
+    mpfr_set_d(r.lo, e.r, MPFR_RNDD);  // exact
+    mpfr_set_d(r.hi, e.r, MPFR_RNDU);
+    mpfr_set_zero(a.lo, 1);
+    mpfr_set_zero(a.hi, 1);
+    mpfr_set_zero(b.lo, 1);
+    mpfr_set_zero(b.hi, 1);
+    for (int j = 0; j < 3; ++j) {  // parallel: a = K = l.l; pole: a = A = s.s, b = B = s.l
+        iv_dd(sj, e.s[j]);
+        iv_dd(lj, e.l[j]);
+        if (kind == ClosedKind::parallel) {
+            core::iv_mul(t1, lj, lj);
+        } else {
+            core::iv_mul(t1, sj, sj);
+            core::iv_mul(t2, sj, lj);
+            core::iv_add(t3, b, t2);
+            b = t3;
+        }
+        core::iv_add(t2, a, t1);
+        a = t2;
+    }
+    iv_dd(si, e.s[i]);
+    iv_dd(li, e.l[i]);
+    if (kind == ClosedKind::parallel) {
+        // N_i = C_i + up r l_i / sqrt(K)
+        if (mpfr_sgn(a.lo) <= 0) return false;
+        core::iv_sqrt(t1, a);
+        core::iv_mul(t2, r, li);
+        if (!core::iv_div(v, t2, t1)) return false;
+    } else {
+        // y0 = -R^2/(2B), x = R^2 (1 + sqrt D)/(2A), D = 1 + 2A/R^2 + A/B; N_i = C_i + up (x s_i + y0 l_i)
+        Ival r2(p), y0(p), x(p), d(p);
+        core::iv_mul(r2, r, r);
+        core::iv_add(t1, b, b);
+        if (!core::iv_div(t2, r2, t1)) return false;
+        mpfr_neg(y0.lo, t2.hi, MPFR_RNDD);
+        mpfr_neg(y0.hi, t2.lo, MPFR_RNDU);
+        if (!core::iv_div(t1, a, r2) || !core::iv_div(t2, a, b)) return false;
+        core::iv_add(t3, t1, t1);
+        core::iv_add(d, t3, t2);
+        mpfr_add_ui(d.lo, d.lo, 1, MPFR_RNDD);
+        mpfr_add_ui(d.hi, d.hi, 1, MPFR_RNDU);
+        if (mpfr_sgn(d.lo) <= 0) return false;
+        core::iv_sqrt(t1, d);
+        mpfr_add_ui(t1.lo, t1.lo, 1, MPFR_RNDD);
+        mpfr_add_ui(t1.hi, t1.hi, 1, MPFR_RNDU);
+        core::iv_mul(t2, t1, r2);
+        core::iv_add(t3, a, a);
+        if (!core::iv_div(x, t2, t3)) return false;
+        core::iv_mul(t1, x, si);
+        core::iv_mul(t2, y0, li);
+        core::iv_add(v, t1, t2);
+    }
+    mpfr_mul_2si(v.lo, v.lo, k, MPFR_RNDD);  // exact
+    mpfr_mul_2si(v.hi, v.hi, k, MPFR_RNDU);
+    mpfr_add_d(v.lo, v.lo, c, MPFR_RNDD);
+    mpfr_add_d(v.hi, v.hi, c, MPFR_RNDU);
+    if (!mpfr_number_p(v.lo) || !mpfr_number_p(v.hi)) return false;
+    MpfrVar w(64);
+    mpfr_sub(w, v.hi, v.lo, MPFR_RNDU);
+    if (mpfr_cmp_si_2exp(w, 1, -(bits + 1)) > 0) return false;
+    std::string tl = endpoint_text(v.lo, bits, true), th = endpoint_text(v.hi, bits, false);
+    if (tl.empty() || th.empty()) return false;
+    lo = Endpoint(std::move(tl));
+    hi = Endpoint(std::move(th));
+    return true;
+}
 
 bool continue_in_mpfr(const DoubleQuery& q, const ExactDiffs& e, double up, const CertifiedBox& box, int bits,
                       bool want_enclosure, const std::array<bool, 3>& round, const std::array<bool, 3>& enclose,

@@ -30,6 +30,7 @@
 #include <array>
 
 #include "alhazen/types.hpp"
+#include "paths/degenerate.hpp"
 #include "paths/interval.hpp"
 #include "paths/kernel.hpp"
 
@@ -47,5 +48,13 @@ struct CertifiedBox {
 bool continue_in_mpfr(const DoubleQuery& q, const ExactDiffs& e, double up, const CertifiedBox& box, int bits,
                       bool want_enclosure, const std::array<bool, 3>& round, const std::array<bool, 3>& enclose,
                       Result& res);
+
+/// The closed forms' continuation (degenerate.hpp): coordinate i of a parallel or pole answer
+/// (irrational, its rounding decided by the double-double enclosure) enclosed in MPFR
+/// intervals (outward rounding) at max(64, log2|N_i| + bits + 24) bits from the same formula,
+/// endpoints as in step 4 above; false when the width still exceeds 2^-(bits+1) or a guard
+/// fails (grazing answers are rational: never asked).
+bool closed_form_enclosure(const DoubleQuery& q, const ExactDiffs& e, double up, ClosedKind kind, int i, int bits,
+                           Endpoint& lo, Endpoint& hi);
 
 }  // namespace alhazen::paths

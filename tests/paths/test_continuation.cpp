@@ -2,7 +2,8 @@
 // "Certified path" step 8): where the double-double certificate holds but a coordinate's
 // enclosure is too wide for 2^-bits (huge |N|: extreme_large; a far centre: extreme_offset; any
 // query at bits > 100) or its rounding test declines (near-degenerate families), the answer is
-// continued from the certified box.  Every continued answer is compared with the exact path
+// continued from the certified box; the parallel and pole closed forms' coordinates too wide
+// for 2^-bits are enclosed again in MPFR.  Every continued answer is compared with the exact path
 // (Path::exact, solve_exact): status, flags, the rounded N and n_exact bit for bit; each
 // enclosure contains the exact N (exact sign tests at its endpoints, core/exact_solver.hpp), has
 // width <= 2^-bits (GMP) and meets the exact path's enclosure.  A continued answer is counted in
@@ -92,7 +93,9 @@ BOOST_AUTO_TEST_CASE(continued_answers_equal_the_exact_path) {
                           {Family::shadow_boundary, 200, 6},      {Family::shadow_boundary_near, 200, 6},
                           {Family::on_sphere_near, 200, 6},       {Family::pole_near, 200, 6},
                           {Family::parallel_near, 200, 6},        {Family::repeated_root_near, 200, 6},
-                          {Family::generic_mid, 0, 24},           {Family::extreme_small, 0, 12}};
+                          {Family::generic_mid, 0, 24},           {Family::extreme_small, 0, 12},
+                          {Family::parallel, 400, 12},            {Family::pole, 400, 12},
+                          {Family::repeated_root, 200, 6}};
     for (const Plan& p : plans) {
         Tally t64, t1000;
         const long n64 = alhazen_test::iterations(p.n64), n1000 = alhazen_test::iterations(p.n1000);
@@ -118,6 +121,8 @@ BOOST_AUTO_TEST_CASE(continued_answers_equal_the_exact_path) {
         // shadow_boundary: the tangent line's rational root y_T no longer blocks the
         // irrationality proof (the cofactor's test, irrationality.hpp).
         if (p.f == Family::shadow_boundary) BOOST_TEST(t64.irrationality * 50 <= t64.cases);
+        // The closed forms' MPFR enclosures (closed_form_enclosure): large |N| on parallel and pole.
+        if (p.f == Family::parallel || p.f == Family::pole) BOOST_TEST(t64.continued > 0);
         // The continuation is exercised where it is meant to serve.
         if (p.f == Family::extreme_large || p.f == Family::extreme_offset) {
             BOOST_TEST(t64.continued > 0);

@@ -110,7 +110,7 @@ ALHAZEN_INLINE FastResult fast_kernel(const DoubleQuery& q) {
     } else {
         PlaneApprox pa = plane_solve<F>(fv);
         if (!pa.ok) parallel_start(fv, pa.x, pa.y);
-        const Refined rf = refine_xy<F>(e, fv, pa.x, pa.y, pa.ok ? 6 : 10, 0x1p-20);
+        const Refined rf = refine_xy<F, true>(e, fv, pa.x, pa.y, pa.ok ? 6 : 10, 0x1p-20);
         for (int i = 0; i < 3; ++i) out.n[i] = dd_round(dd_add_d<F>(dd_scale(rf.n[i], fv.up), q.center[i]));
         const bool good = finite3(out.n) && rf.converged && selection_holds(fv, e.r, rf.x.h, rf.y.h);
         if (!good) exact_fallback(q, out.n);

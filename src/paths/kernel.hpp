@@ -268,6 +268,102 @@ struct Acc {
     }
 };
 
+/// The fast path's a-posteriori error bound for one step of refine_xy
+/// (docs/paths.md, "Fast path: error bound"): true when every coordinate of
+/// N(z_new) - C, z_new = (x0 + dx, y0 + dy), as formed in n (double-double),
+/// provably lies within 2^-62 |C_i + n_i| + 2^-100 min(nscale, |s|_inf + |l|_inf)
+/// of a root of F.  Unlike refine_xy's quadratic model it accounts for the
+/// rounding of the Jacobian (computed in double from N.s, N.l, which cancel
+/// when N is nearly perpendicular to both s and l), the change of the
+/// Jacobian over the step, the solve's and the residuals' rounding (the
+/// latter at the scale |x||s_i| + |y||l_i| of the terms of N, not |N|), and
+/// the rounding of the correction added to n.  z = (x, y) is the Newton
+/// variable: with Y~ = J~^-1 (computed), E a bound on |J(z_new) - J~|,
+/// M = |Y~| E, Fb a bound on |F(z_new)| and Q(e) the exact quadratic
+/// remainder, the root's offset e satisfies e = -J(z_new)^-1 (F(z_new) + Q(e)),
+/// |e| <= (I - M)^-1 |Y~| (Fb + |Q(e)|) (Neumann series, M's spectral radius
+/// < 1); the box |e| <= b = 2 b0, b0 = (I - M)^-1 |Y~| Fb, is mapped into
+/// itself when the Q(b) term is at most b0 (Brouwer: a root in the box).
+/// Every bound below is a sum of products of nonnegative doubles, computed
+/// with relative error below 2^-45, covered by the factor 2^9 between
+/// 2^-62 |N_i| and the ulp the contract allows.  Costs about 150 flops.
+ALHAZEN_INLINE bool step_error_bounded(const ExactDiffs& e, double x0, double y0, const double* nh,
+                                       const std::array<DD, 3>& n, double F1, double F2, double dx, double dy,
+                                       double j11, double j12, double j21, double j22, double det,
+                                       double r2) noexcept {
+    constexpr double u = 0x1p-53;
+    const double ax = std::fabs(x0), ay = std::fabs(y0), adx = std::fabs(dx), ady = std::fabs(dy);
+    // Per coordinate: as = |s_i|, al = |l_i|, a = |x||s_i| + |y||l_i| (the terms of N_i), w = |nh_i| + a,
+    // dn >= |dN_i| (dN = dx s + dy l, the step in N).
+    double ps = 0.0, pl = 0.0, msl = 0.0, ml = r2, ww = r2, q1 = 0.0, dnl = 0.0, dns = 0.0;
+    double smax = 0.0, lmax = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        const double as = std::fabs(e.s[i].h), al = std::fabs(e.l[i].h);
+        const double a = ax * as + ay * al, w = std::fabs(nh[i]) + a, dn = adx * as + ady * al;
+        ps += w * as;
+        pl += w * al;
+        msl += as * al;
+        ml += al * al;
+        ww += w * w;
+        q1 += dn * dn;
+        dns += dn * as;
+        dnl += dn * al;
+        smax = smax > as ? smax : as;
+        lmax = lmax > al ? lmax : al;
+    }
+    // The 2x2 solve: |det~ - det(J~)| <= 2u (|j11 j22| + |j12 j21|) must be small.
+    const double dj = std::fabs(j11 * j22) + std::fabs(j12 * j21);
+    if (!(2.0 * u * dj <= 0x1p-10 * std::fabs(det))) return false;
+    const double ad = std::fabs(det), eps = u + 2.0 * u * dj / ad;
+    // |Y~| with the relative error of det~ and of the quotients (<= 2^-9).
+    constexpr double yk = 1.0 + 0x1p-8;
+    const double y11 = yk * std::fabs(j22) / ad, y12 = yk * std::fabs(j12) / ad;
+    const double y21 = yk * std::fabs(j21) / ad, y22 = yk * std::fabs(j11) / ad;
+    // J~ - J(z_old) (rounding, >= 12u times the terms) and J(z_new) - J(z_old) (exactly linear in the step).
+    const double ja11 = ps, ja12 = pl, ja21 = 2.0 * ay * msl + r2, ja22 = (2.0 * ax * msl + 4.0 * ay * ml) + r2;
+    const double e11 = 12.0 * u * ja11 + 2.0 * dns, e12 = 12.0 * u * ja12 + 2.0 * dnl;
+    const double e21 = 12.0 * u * ja21 + 2.0 * msl * ady, e22 = 12.0 * u * ja22 + (2.0 * msl * adx + 4.0 * ml * ady);
+    const double m11 = y11 * e11 + y12 * e21, m12 = y11 * e12 + y12 * e22;
+    const double m21 = y21 * e11 + y22 * e21, m22 = y21 * e12 + y22 * e22;
+    if (!(m11 <= 0.25 && m22 <= 0.25 && m12 * m21 <= 0.0625)) return false;
+    const double idet = 1.0 / ((1.0 - m11) * (1.0 - m22) - m12 * m21);  // >= 1/2: idet <= 2
+    const double i11 = (1.0 - m22) * idet * yk, i12 = m12 * idet * yk, i21 = m21 * idet * yk,
+                 i22 = (1.0 - m11) * idet * yk;  // >= (I - M)^-1, rounding included
+    // |F(z_new)| <= |Q(d)| + |F~ - F(z_old)| + |J~ - J(z_old)| |d| + |J~| |d~ - J~^-1 F~|.
+    const double ddx = 2.0 * (eps * adx + 2.0 * u * (std::fabs(j12 * F2) + std::fabs(j22 * F1)) / ad);
+    const double ddy = 2.0 * (eps * ady + 2.0 * u * (std::fabs(j21 * F1) + std::fabs(j11 * F2)) / ad);
+    const double fb1 = ((q1 + (2.0 * u * std::fabs(F1) + 0x1p-98 * ww)) + 12.0 * u * (ja11 * adx + ja12 * ady)) +
+                       (std::fabs(j11) * ddx + std::fabs(j12) * ddy);
+    const double fb2 = ((2.0 * ady * dnl + (2.0 * u * std::fabs(F2) + 0x1p-98 * ((2.0 * ay * pl) + r2 * ((ax + ay) + 2.0)))) +
+                        12.0 * u * (ja21 * adx + ja22 * ady)) +
+                       (std::fabs(j21) * ddx + std::fabs(j22) * ddy);
+    const double gx = y11 * fb1 + y12 * fb2, gy = y21 * fb1 + y22 * fb2;
+    const double b0x = i11 * gx + i12 * gy, b0y = i21 * gx + i22 * gy;
+    const double bx = 2.0 * b0x, by = 2.0 * b0y;
+    // The remainder Q(e) over the box |e| <= b, bounded with |s_i|, |l_i|.
+    double qb1 = 0.0, qb2 = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        const double as = std::fabs(e.s[i].h), al = std::fabs(e.l[i].h);
+        const double t = bx * as + by * al;
+        qb1 += t * t;
+        qb2 += t * al;
+    }
+    qb2 *= 2.0 * by;
+    const double hx = y11 * qb1 + y12 * qb2, hy = y21 * qb1 + y22 * qb2;
+    if (!(i11 * hx + i12 * hy <= b0x && i21 * hx + i22 * hy <= b0y)) return false;
+    // Each coordinate: the root's offset, the rounding of the correction added to n (dx s.h + dy l.h
+    // in double, dx s.l + dy l.l dropped) and of n's low part (<= 12u^2 w).
+    const double nscale = ax * smax + ay * lmax, sl = smax + lmax;
+    const double abs_tol = 0x1p-100 * (nscale < sl ? nscale : sl);
+    for (int i = 0; i < 3; ++i) {
+        const double as = std::fabs(e.s[i].h), al = std::fabs(e.l[i].h);
+        const double w = std::fabs(nh[i]) + (ax * as + ay * al);
+        const double err = ((bx * as + by * al) + 4.0 * u * (adx * as + ady * al)) + 0x1p-102 * w;
+        if (!(err <= 0x1p-62 * std::fabs(e.c[i] + n[i].h) + abs_tol)) return false;
+    }
+    return true;
+}
+
 /// Stage 2: Newton steps from (x0, y0) with residuals in compensated
 /// arithmetic (accurate to about u^2 times the terms' magnitudes, R^2), until
 /// converged or max_steps are done.  Converged: the correction d is at most
@@ -276,7 +372,7 @@ struct Acc {
 /// the residuals' rounding, moves each coordinate of N (scaled, centre
 /// included) by at most 2^-62 of itself plus 2^-100 of the scale of N - C.
 /// Near a double root J^-1 blows up and the test fails (callers fall back).
-template <bool F>
+template <bool F, bool Strict = false>
 ALHAZEN_INLINE Refined refine_xy(const ExactDiffs& e, const FilterValues& fv, double x0, double y0, int max_steps,
                                  double tol = 0x1p-45) noexcept {
     Refined out;
@@ -348,6 +444,7 @@ ALHAZEN_INLINE Refined refine_xy(const ExactDiffs& e, const FilterValues& fv, do
             const double err = (ex + fx) * std::fabs(e.s[i].h) + (ey + fy) * std::fabs(e.l[i].h);
             ok = ok && err <= 0x1p-62 * std::fabs(e.c[i] + out.n[i].h) + 0x1p-100 * nscale;
         }
+        if constexpr (Strict) ok = ok && step_error_bounded(e, x0, y0, nh, out.n, F1, F2, dx, dy, j11, j12, j21, j22, det, r2);
         out.converged = ok;
         if (out.converged || !(out.last_step > 0x1p-100)) break;  // done (or NaN: caller checks)
         x0 = out.x.h;

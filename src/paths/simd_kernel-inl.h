@@ -103,6 +103,84 @@ struct SimdOps {
     }
 };
 
+/// kernel.hpp's step_error_bounded, lane by lane (the same operations in the
+/// same order; the scalar early returns become one conjunction: a lane whose
+/// earlier test fails is false whatever the later values are).
+template <class D, int U>
+HWY_INLINE PackMask<D, U> step_error_bounded(const SimdOps<D, U>& o, Pack<D, U> x0, Pack<D, U> y0,
+                                             const Pack<D, U>* nh, const Pack<D, U>* nn, Pack<D, U> F1,
+                                             Pack<D, U> F2, Pack<D, U> dx, Pack<D, U> dy, Pack<D, U> j11,
+                                             Pack<D, U> j12, Pack<D, U> j21, Pack<D, U> j22, Pack<D, U> det,
+                                             Pack<D, U> r2, const Pack<D, U>* sh, const Pack<D, U>* lh,
+                                             const Pack<D, U>* ec) {
+    using V = Pack<D, U>;
+    const V zero = o.k(0.0), one = o.k(1.0), two = o.k(2.0), four = o.k(4.0), u = o.k(0x1p-53);
+    const V twelve_u = o.k(12.0) * u;
+    const V ax = Abs(x0), ay = Abs(y0), adx = Abs(dx), ady = Abs(dy);
+    V ps = zero, pl = zero, msl = zero, ml = r2, ww = r2, q1 = zero, dnl = zero, dns = zero, smax = zero,
+      lmax = zero;
+    for (int i = 0; i < 3; ++i) {
+        const V as = Abs(sh[i]), al = Abs(lh[i]);
+        const V a = ax * as + ay * al, w = Abs(nh[i]) + a, dn = adx * as + ady * al;
+        ps = ps + w * as;
+        pl = pl + w * al;
+        msl = msl + as * al;
+        ml = ml + al * al;
+        ww = ww + w * w;
+        q1 = q1 + dn * dn;
+        dns = dns + dn * as;
+        dnl = dnl + dn * al;
+        smax = Max(smax, as);
+        lmax = Max(lmax, al);
+    }
+    const V dj = Abs(j11 * j22) + Abs(j12 * j21);
+    auto ok = (two * u) * dj <= o.k(0x1p-10) * Abs(det);
+    const V ad = Abs(det), eps = u + ((two * u) * dj) / ad;
+    const V yk = o.k(1.0 + 0x1p-8);
+    const V y11 = (yk * Abs(j22)) / ad, y12 = (yk * Abs(j12)) / ad;
+    const V y21 = (yk * Abs(j21)) / ad, y22 = (yk * Abs(j11)) / ad;
+    const V ja11 = ps, ja12 = pl, ja21 = (two * ay) * msl + r2, ja22 = ((two * ax) * msl + (four * ay) * ml) + r2;
+    const V e11 = twelve_u * ja11 + two * dns, e12 = twelve_u * ja12 + two * dnl;
+    const V e21 = twelve_u * ja21 + (two * msl) * ady, e22 = twelve_u * ja22 + ((two * msl) * adx + (four * ml) * ady);
+    const V m11 = y11 * e11 + y12 * e21, m12 = y11 * e12 + y12 * e22;
+    const V m21 = y21 * e11 + y22 * e21, m22 = y21 * e12 + y22 * e22;
+    const V quarter = o.k(0.25);
+    ok = And(ok, And(And(m11 <= quarter, m22 <= quarter), m12 * m21 <= o.k(0.0625)));
+    const V idet = one / ((one - m11) * (one - m22) - m12 * m21);
+    const V i11 = ((one - m22) * idet) * yk, i12 = (m12 * idet) * yk, i21 = (m21 * idet) * yk,
+            i22 = ((one - m11) * idet) * yk;
+    const V ddx = two * (eps * adx + ((two * u) * (Abs(j12 * F2) + Abs(j22 * F1))) / ad);
+    const V ddy = two * (eps * ady + ((two * u) * (Abs(j21 * F1) + Abs(j11 * F2))) / ad);
+    const V fb1 = ((q1 + ((two * u) * Abs(F1) + o.k(0x1p-98) * ww)) + twelve_u * (ja11 * adx + ja12 * ady)) +
+                  (Abs(j11) * ddx + Abs(j12) * ddy);
+    const V fb2 = ((((two * ady) * dnl) +
+                    ((two * u) * Abs(F2) + o.k(0x1p-98) * (((two * ay) * pl) + r2 * ((ax + ay) + two)))) +
+                   twelve_u * (ja21 * adx + ja22 * ady)) +
+                  (Abs(j21) * ddx + Abs(j22) * ddy);
+    const V gx = y11 * fb1 + y12 * fb2, gy = y21 * fb1 + y22 * fb2;
+    const V b0x = i11 * gx + i12 * gy, b0y = i21 * gx + i22 * gy;
+    const V bx = two * b0x, by = two * b0y;
+    V qb1 = zero, qb2 = zero;
+    for (int i = 0; i < 3; ++i) {
+        const V as = Abs(sh[i]), al = Abs(lh[i]);
+        const V t = bx * as + by * al;
+        qb1 = qb1 + t * t;
+        qb2 = qb2 + t * al;
+    }
+    qb2 = qb2 * (two * by);
+    const V hx = y11 * qb1 + y12 * qb2, hy = y21 * qb1 + y22 * qb2;
+    ok = And(ok, And(i11 * hx + i12 * hy <= b0x, i21 * hx + i22 * hy <= b0y));
+    const V nscale = ax * smax + ay * lmax, sl = smax + lmax;
+    const V abs_tol = o.k(0x1p-100) * Select(nscale < sl, nscale, sl);
+    for (int i = 0; i < 3; ++i) {
+        const V as = Abs(sh[i]), al = Abs(lh[i]);
+        const V w = Abs(nh[i]) + (ax * as + ay * al);
+        const V err = ((bx * as + by * al) + (o.k(4.0) * u) * (adx * as + ady * al)) + o.k(0x1p-102) * w;
+        ok = And(ok, err <= o.k(0x1p-62) * Abs(ec[i] + nn[i]) + abs_tol);
+    }
+    return ok;
+}
+
 /// Runs the generic case of the fast kernel on the U * Lanes(d) lanes of one
 /// pack: in[j] points at the lanes' sx, sy, sz, lx, ly, lz, cx, cy, cz, r
 /// (j = 0..9); writes code, flags and N (see the header) at out[0..4].
@@ -318,6 +396,7 @@ HWY_INLINE void fast_lanes(D d, const double* const in[10], double* const out[5]
             const V err = (ex + fx) * Abs(sh[i]) + (ey + fy) * Abs(lh[i]);
             okc = And(okc, err <= o.k(0x1p-62) * Abs(ec[i] + en[i]) + o.k(0x1p-100) * nscale);
         }
+        okc = And(okc, step_error_bounded(o, x0, y0, nh, en, F1, F2, dx, dy, j11, j12, j21, j22, det, r2, sh, lh, ec));
         // The lanes still iterating take this step's values (the scalar out.* of this step).
         xh = Select(active, exh, xh);
         yh = Select(active, eyh, yh);

@@ -20,10 +20,12 @@
 #include <gmpxx.h>
 
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <random>
 #include <string>
 #include <stdexcept>
 #include <vector>
@@ -182,6 +184,102 @@ BOOST_AUTO_TEST_CASE(fast_matches_exact_on_random_inputs) {
         }
         print_tally(alhazen_test::kind_name(kind), t);
     }
+}
+
+// Regression (fuzz_fast_certified_volume's findings): a tiny sphere (R/|S-C| ~ 1e-11..1e-13) with C
+// nearly on the segment SL, so that S-C and L-C are nearly antiparallel and N - C is nearly
+// perpendicular to both: the Jacobian of stage 2 in (x, y) is computed from N.s and N.l, which
+// cancel, and changes by more than itself within one ulp of (x, y).  The old convergence test
+// (quadratic model only) accepted Newton steps at the noise level: up to 3008 ulps in x.  The
+// expected N were computed independently (mpmath, 600-bit bisection of the reflection condition
+// on the circle of C, S, L) and agree with solve_exact; check_query compares the fast N with the
+// exact path's 128-bit enclosure in rationals, for both instantiations.
+BOOST_AUTO_TEST_CASE(fast_meets_the_bound_on_the_tiny_sphere_reproducers) {
+    struct Repro {
+        std::array<double, 3> s, l, c;
+        double r;
+        std::array<double, 3> n;  // correctly rounded N (mpmath, independent)
+    };
+    const Repro cases[] = {
+        {{0.0, 0.0, 0.0},
+         {0x1.890ffffffffffp-15, 0x1.3b3b3b3b3b30bp+15, 0.0},
+         {0.0, 0x1.a96d1ffffffffp+9, -0x1.0000000ffffffp-22},
+         0x1.2b43ac153a8ffp-25,
+         {0x1.22ea3a092a4ecp-25, 0x1.a96d1ffffffffp+9, -0x1.ee7361e60e8bbp-23}},
+        {{-0x1.c60bae7b8b97ap-16, -0x1.4ebc98b00b579p-16, 0x1.63f2933e8a4a2p+1},
+         {-0x1.2ecff46464646p-17, 0x1.a0cfa7f5b0a3dp-17, 0x1.020b7b679b8fcp+23},
+         {-0x1.a000060600000p-20, -0x1.700000001a6e9p-17, 0x1.1cb000c0617a8p+21},
+         0x1.617bbcb0dbb98p-21,
+         {-0x1.285edd03fae8dp-19, -0x1.700f4ab24a581p-17, 0x1.1cb000c0617a8p+21}},
+        {{-0x1.0e99595959595p+18, -0x1.969e9e9e9e9e9p-17, -0x1.9e91616ff1ae9p-17},
+         {0x1.9e9e9ece90000p+18, 0x1.d200400000000p-16, 0x1.002009f0000e9p-17},
+         {0x1.e4c2000000000p+17, 0.0, 0x1.0000000000000p-15},
+         0x1.ee00000000000p-16,
+         {0x1.e4c2000000000p+17, 0x1.0915d8fd53b35p-16, 0x1.7c97576958702p-18}},
+    };
+    int k = 0;
+    for (const Repro& c : cases) {
+        DoubleQuery dq;
+        dq.s = c.s;
+        dq.l = c.l;
+        dq.center = c.c;
+        dq.radius = c.r;
+        const std::string what = "tiny-sphere reproducer " + std::to_string(k++);
+        BOOST_TEST_INFO(what);
+        const Result ex = solve_exact(to_query(dq));
+        BOOST_TEST_REQUIRE(static_cast<int>(ex.classification.status) == static_cast<int>(Status::reflects));
+        for (int i = 0; i < 3; ++i) BOOST_TEST(ex.n[i] == c.n[i]);
+        Tally t;
+        BOOST_TEST(check_query(dq, what.c_str(), false, t));
+        BOOST_TEST(t.reflects == 1);
+    }
+}
+
+// Near-degenerate generator for the shape above: S and L with full mantissas over a wide range of
+// magnitudes, C on the segment SL displaced perpendicularly by h = R (1 + 2^-k), k in [0, 30] (the
+// segment passes just outside the sphere: reflects, or after rounding sometimes shadowed), R =
+// 2^-(33..44) |S-C|; the bound is checked in exact arithmetic on every query (check_query).
+BOOST_AUTO_TEST_CASE(fast_meets_the_bound_near_the_tiny_sphere_on_the_segment) {
+    const std::uint64_t seed = alhazen_test::test_seed("fast_meets_the_bound_near_the_tiny_sphere_on_the_segment", 0x5e6);
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0), frac(0.0, 1.0);
+    const long n = alhazen_test::iterations(1000);
+    Tally t;
+    long failed = 0;
+    for (long i = 0; i < n; ++i) {
+        auto vec = [&](double mag) {
+            std::array<double, 3> v;
+            for (double& x : v) x = std::ldexp(unit(rng), static_cast<int>(mag));
+            return v;
+        };
+        const double e_s = std::floor(frac(rng) * 40.0) - 20.0, e_l = std::floor(frac(rng) * 40.0) - 20.0;
+        const std::array<double, 3> S = vec(e_s), L = vec(e_l);
+        std::array<double, 3> d{L[0] - S[0], L[1] - S[1], L[2] - S[2]};
+        const double dn = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        if (!(dn > 0.0)) continue;
+        // tau in (0, 1), often close to an end (C near S or near L).
+        const double tau_raw = std::ldexp(1.0, -static_cast<int>(frac(rng) * 20.0)) * (0.25 + 0.5 * frac(rng));
+        const double tau = (i % 2 == 0) ? tau_raw : 1.0 - tau_raw;
+        // A unit vector perpendicular to d.
+        std::array<double, 3> p = vec(0.0);
+        const double pd = (p[0] * d[0] + p[1] * d[1] + p[2] * d[2]) / (dn * dn);
+        for (int j = 0; j < 3; ++j) p[j] -= pd * d[j];
+        const double pn = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+        if (!(pn > 0.0)) continue;
+        const double near = std::min(tau, 1.0 - tau) * dn;
+        const double r = std::ldexp(near, -33 - static_cast<int>(frac(rng) * 12.0)) * (1.0 + frac(rng));
+        const double h = r * (1.0 + std::ldexp(1.0, -static_cast<int>(frac(rng) * 31.0)));
+        DoubleQuery dq;
+        dq.s = S;
+        dq.l = L;
+        for (int j = 0; j < 3; ++j) dq.center[j] = S[j] + tau * d[j] + h * p[j] / pn;
+        dq.radius = r;
+        const std::string what = "tiny sphere near the segment #" + std::to_string(i);
+        if (!check_query(dq, what.c_str(), false, t)) ++failed;
+    }
+    print_tally("tiny sphere on SL", t);
+    BOOST_TEST(failed == 0);
+    BOOST_TEST(t.reflects >= n / 4);  // the shape is exercised, not just generated
 }
 
 BOOST_AUTO_TEST_CASE(fast_batch_is_thread_independent) {

@@ -39,6 +39,7 @@
 #include "support/exact_input.hpp"
 #include "support/random.hpp"
 #include "support/random_cases.hpp"
+#include "support/tiny_sphere.hpp"
 
 using namespace alhazen;
 
@@ -241,41 +242,13 @@ BOOST_AUTO_TEST_CASE(fast_meets_the_bound_on_the_tiny_sphere_reproducers) {
 // 2^-(33..44) |S-C|; the bound is checked in exact arithmetic on every query (check_query).
 BOOST_AUTO_TEST_CASE(fast_meets_the_bound_near_the_tiny_sphere_on_the_segment) {
     const std::uint64_t seed = alhazen_test::test_seed("fast_meets_the_bound_near_the_tiny_sphere_on_the_segment", 0x5e6);
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> unit(-1.0, 1.0), frac(0.0, 1.0);
     const long n = alhazen_test::iterations(1000);
+    const std::vector<DoubleQuery> qs = alhazen_test::tiny_sphere_on_segment_queries(seed, n);
     Tally t;
     long failed = 0;
-    for (long i = 0; i < n; ++i) {
-        auto vec = [&](double mag) {
-            std::array<double, 3> v;
-            for (double& x : v) x = std::ldexp(unit(rng), static_cast<int>(mag));
-            return v;
-        };
-        const double e_s = std::floor(frac(rng) * 40.0) - 20.0, e_l = std::floor(frac(rng) * 40.0) - 20.0;
-        const std::array<double, 3> S = vec(e_s), L = vec(e_l);
-        std::array<double, 3> d{L[0] - S[0], L[1] - S[1], L[2] - S[2]};
-        const double dn = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        if (!(dn > 0.0)) continue;
-        // tau in (0, 1), often close to an end (C near S or near L).
-        const double tau_raw = std::ldexp(1.0, -static_cast<int>(frac(rng) * 20.0)) * (0.25 + 0.5 * frac(rng));
-        const double tau = (i % 2 == 0) ? tau_raw : 1.0 - tau_raw;
-        // A unit vector perpendicular to d.
-        std::array<double, 3> p = vec(0.0);
-        const double pd = (p[0] * d[0] + p[1] * d[1] + p[2] * d[2]) / (dn * dn);
-        for (int j = 0; j < 3; ++j) p[j] -= pd * d[j];
-        const double pn = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-        if (!(pn > 0.0)) continue;
-        const double near = std::min(tau, 1.0 - tau) * dn;
-        const double r = std::ldexp(near, -33 - static_cast<int>(frac(rng) * 12.0)) * (1.0 + frac(rng));
-        const double h = r * (1.0 + std::ldexp(1.0, -static_cast<int>(frac(rng) * 31.0)));
-        DoubleQuery dq;
-        dq.s = S;
-        dq.l = L;
-        for (int j = 0; j < 3; ++j) dq.center[j] = S[j] + tau * d[j] + h * p[j] / pn;
-        dq.radius = r;
+    for (std::size_t i = 0; i < qs.size(); ++i) {
         const std::string what = "tiny sphere near the segment #" + std::to_string(i);
-        if (!check_query(dq, what.c_str(), false, t)) ++failed;
+        if (!check_query(qs[i], what.c_str(), false, t)) ++failed;
     }
     print_tally("tiny sphere on SL", t);
     BOOST_TEST(failed == 0);

@@ -28,6 +28,7 @@
 #include "paths/simd_fast.hpp"
 #include "support/random.hpp"
 #include "support/random_cases.hpp"
+#include "support/tiny_sphere.hpp"
 
 using namespace alhazen;
 
@@ -173,6 +174,24 @@ BOOST_AUTO_TEST_CASE(every_target_is_bit_identical_to_the_scalar_fast_path) {
     // The machine's own FMA choice is among the targets tested (every x86-64 CPU has the scalar one).
     BOOST_TEST(saw_scalar);
     BOOST_TEST(saw_fma == paths::cpu_has_fma());
+}
+
+// The shape where the fast path's a-posteriori error bound decides (docs/paths.md, "Fast path: the
+// a-posteriori error bound"): a tiny sphere with C nearly on the segment SL.  The kernel must accept
+// a Newton step exactly where the scalar path does (same bits), and send the rest to it.  R/|S-C| in
+// 2^-(8..25): small enough that the bound rejects steps, large enough for the static filter.
+BOOST_AUTO_TEST_CASE(every_target_is_bit_identical_on_the_tiny_sphere_near_the_segment) {
+    const std::uint64_t seed = alhazen_test::test_seed("every_target_is_bit_identical_on_the_tiny_sphere", 0x7e5);
+    const std::vector<DoubleQuery> qs = alhazen_test::tiny_sphere_on_segment_queries(seed, alhazen_test::iterations(2000), 8, 18);
+    TargetGuard guard;
+    for (std::int64_t t : paths::simd_targets()) {
+        paths::simd_force_target(t);
+        const std::string name = paths::simd_target_name();
+        const std::size_t d = check_kernel(qs, paths::simd_kernel_fma(), name + " tiny sphere near SL");
+        std::printf("target %s: the vector code decided %zu of %zu tiny-sphere queries\n", name.c_str(), d, qs.size());
+        BOOST_TEST(d > 0u, name);  // some lanes are decided in the kernel ...
+        BOOST_TEST(d < qs.size(), name);  // ... and the bound sends others to the scalar path
+    }
 }
 
 BOOST_AUTO_TEST_CASE(public_entry_points_equal_solve_fast) {

@@ -16,8 +16,10 @@
 // The kernel is compiled twice, with and without FMA (run-time dispatch,
 // fma_dispatch.hpp); both give the stated error bound.  A valid input never yields NaN or inf:
 // inputs whose differences cannot be scaled into range, and inputs where the
-// double-double Newton iteration does not converge (quadratic error model)
-// within 6 steps or lands on a root that fails the selection conditions (ill-conditioned
+// double-double Newton iteration does not converge (quadratic error model and
+// the a-posteriori bound step_error_bounded, kernel.hpp: it covers the
+// Jacobian's rounding and its change over the step, e.g. a tiny sphere with
+// C nearly on the segment SL, docs/paths.md) within 6 steps or lands on a root that fails the selection conditions (ill-conditioned
 // near-double roots, e.g. S within a few ulps of the sphere with L near its
 // tangent plane), are answered by the exact path, rounded.
 // Failures are exceptions, never answers: a NaN or infinite input throws

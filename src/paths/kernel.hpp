@@ -286,39 +286,39 @@ struct Acc {
 /// itself when the Q(b) term is at most b0 (Brouwer: a root in the box).
 /// Every bound below is a sum of products of nonnegative doubles, computed
 /// with relative error below 2^-45, covered by the factor 2^9 between
-/// 2^-62 |N_i| and the ulp the contract allows.  Costs about 150 flops.
+/// 2^-62 |N_i| and the ulp the contract allows.  Costs about 110 flops (at
+/// the accepted step only: refine_xy evaluates it when its own test passes).
 ALHAZEN_INLINE bool step_error_bounded(const ExactDiffs& e, double x0, double y0, const double* nh,
                                        const std::array<DD, 3>& n, double F1, double F2, double dx, double dy,
                                        double j11, double j12, double j21, double j22, double det,
                                        double r2) noexcept {
     constexpr double u = 0x1p-53;
     const double ax = std::fabs(x0), ay = std::fabs(y0), adx = std::fabs(dx), ady = std::fabs(dy);
-    // Per coordinate: as = |s_i|, al = |l_i|, a = |x||s_i| + |y||l_i| (the terms of N_i), w = |nh_i| + a,
-    // dn >= |dN_i| (dN = dx s + dy l, the step in N).
-    double ps = 0.0, pl = 0.0, msl = 0.0, ml = r2, ww = r2, q1 = 0.0, dnl = 0.0, dns = 0.0;
-    double smax = 0.0, lmax = 0.0;
+    // Norms of s, l and n (max and 1-norms) and majorants of the per-coordinate quantities:
+    // a_i = |x||s_i| + |y||l_i| <= A (the terms of N_i), w_i = |nh_i| + a_i <= W,
+    // dn_i = |dx||s_i| + |dy||l_i| <= D (>= |dN_i|, dN = dx s + dy l the step in N).
+    double smax = 0.0, lmax = 0.0, s1 = 0.0, l1 = 0.0, nmax = 0.0;
     for (int i = 0; i < 3; ++i) {
-        const double as = std::fabs(e.s[i].h), al = std::fabs(e.l[i].h);
-        const double a = ax * as + ay * al, w = std::fabs(nh[i]) + a, dn = adx * as + ady * al;
-        ps += w * as;
-        pl += w * al;
-        msl += as * al;
-        ml += al * al;
-        ww += w * w;
-        q1 += dn * dn;
-        dns += dn * as;
-        dnl += dn * al;
+        const double as = std::fabs(e.s[i].h), al = std::fabs(e.l[i].h), an = std::fabs(nh[i]);
         smax = smax > as ? smax : as;
         lmax = lmax > al ? lmax : al;
+        nmax = nmax > an ? nmax : an;
+        s1 += as;
+        l1 += al;
     }
+    const double A = ax * smax + ay * lmax, W = nmax + A, D = adx * smax + ady * lmax;
+    // sum w_i|s_i|, sum w_i|l_i|, sum |s_i||l_i| (>= |B|), sum l_i^2 + R^2 (>= K), sum w_i^2 + R^2,
+    // sum dn_i^2, sum dn_i|s_i|, sum dn_i|l_i|: bounded by the majorants.
+    const double ps = W * s1, pl = W * l1, msl = smax * l1, ml = lmax * l1 + r2, ww = 3.0 * (W * W) + r2;
+    const double q1 = 3.0 * (D * D), dns = D * s1, dnl = D * l1;
     // The 2x2 solve: |det~ - det(J~)| <= 2u (|j11 j22| + |j12 j21|) must be small.
     const double dj = std::fabs(j11 * j22) + std::fabs(j12 * j21);
     if (!(2.0 * u * dj <= 0x1p-10 * std::fabs(det))) return false;
-    const double ad = std::fabs(det), eps = u + 2.0 * u * dj / ad;
-    // |Y~| with the relative error of det~ and of the quotients (<= 2^-9).
+    // |Y~| with the relative error of det~ and of the quotients and products (<= 2^-9): iad >= 1/|det|.
     constexpr double yk = 1.0 + 0x1p-8;
-    const double y11 = yk * std::fabs(j22) / ad, y12 = yk * std::fabs(j12) / ad;
-    const double y21 = yk * std::fabs(j21) / ad, y22 = yk * std::fabs(j11) / ad;
+    const double iad = yk / std::fabs(det), eps = u + (2.0 * u * dj) * iad;
+    const double y11 = std::fabs(j22) * iad, y12 = std::fabs(j12) * iad;
+    const double y21 = std::fabs(j21) * iad, y22 = std::fabs(j11) * iad;
     // J~ - J(z_old) (rounding, >= 12u times the terms) and J(z_new) - J(z_old) (exactly linear in the step).
     const double ja11 = ps, ja12 = pl, ja21 = 2.0 * ay * msl + r2, ja22 = (2.0 * ax * msl + 4.0 * ay * ml) + r2;
     const double e11 = 12.0 * u * ja11 + 2.0 * dns, e12 = 12.0 * u * ja12 + 2.0 * dnl;
@@ -330,8 +330,8 @@ ALHAZEN_INLINE bool step_error_bounded(const ExactDiffs& e, double x0, double y0
     const double i11 = (1.0 - m22) * idet * yk, i12 = m12 * idet * yk, i21 = m21 * idet * yk,
                  i22 = (1.0 - m11) * idet * yk;  // >= (I - M)^-1, rounding included
     // |F(z_new)| <= |Q(d)| + |F~ - F(z_old)| + |J~ - J(z_old)| |d| + |J~| |d~ - J~^-1 F~|.
-    const double ddx = 2.0 * (eps * adx + 2.0 * u * (std::fabs(j12 * F2) + std::fabs(j22 * F1)) / ad);
-    const double ddy = 2.0 * (eps * ady + 2.0 * u * (std::fabs(j21 * F1) + std::fabs(j11 * F2)) / ad);
+    const double ddx = 2.0 * (eps * adx + (2.0 * u * (std::fabs(j12 * F2) + std::fabs(j22 * F1))) * iad);
+    const double ddy = 2.0 * (eps * ady + (2.0 * u * (std::fabs(j21 * F1) + std::fabs(j11 * F2))) * iad);
     const double fb1 = ((q1 + (2.0 * u * std::fabs(F1) + 0x1p-98 * ww)) + 12.0 * u * (ja11 * adx + ja12 * ady)) +
                        (std::fabs(j11) * ddx + std::fabs(j12) * ddy);
     const double fb2 = ((2.0 * ady * dnl + (2.0 * u * std::fabs(F2) + 0x1p-98 * ((2.0 * ay * pl) + r2 * ((ax + ay) + 2.0)))) +
@@ -340,25 +340,17 @@ ALHAZEN_INLINE bool step_error_bounded(const ExactDiffs& e, double x0, double y0
     const double gx = y11 * fb1 + y12 * fb2, gy = y21 * fb1 + y22 * fb2;
     const double b0x = i11 * gx + i12 * gy, b0y = i21 * gx + i22 * gy;
     const double bx = 2.0 * b0x, by = 2.0 * b0y;
-    // The remainder Q(e) over the box |e| <= b, bounded with |s_i|, |l_i|.
-    double qb1 = 0.0, qb2 = 0.0;
-    for (int i = 0; i < 3; ++i) {
-        const double as = std::fabs(e.s[i].h), al = std::fabs(e.l[i].h);
-        const double t = bx * as + by * al;
-        qb1 += t * t;
-        qb2 += t * al;
-    }
-    qb2 *= 2.0 * by;
+    // The remainder Q(e) over the box |e| <= b: |e_x||s_i| + |e_y||l_i| <= T.
+    const double T = bx * smax + by * lmax;
+    const double qb1 = 3.0 * (T * T), qb2 = (2.0 * by) * (T * l1);
     const double hx = y11 * qb1 + y12 * qb2, hy = y21 * qb1 + y22 * qb2;
     if (!(i11 * hx + i12 * hy <= b0x && i21 * hx + i22 * hy <= b0y)) return false;
     // Each coordinate: the root's offset, the rounding of the correction added to n (dx s.h + dy l.h
-    // in double, dx s.l + dy l.l dropped) and of n's low part (<= 12u^2 w).
-    const double nscale = ax * smax + ay * lmax, sl = smax + lmax;
-    const double abs_tol = 0x1p-100 * (nscale < sl ? nscale : sl);
+    // in double, dx s.l + dy l.l dropped) and of n's low part (<= 12u^2 w_i).
+    const double sl = smax + lmax, abs_tol = 0x1p-100 * (A < sl ? A : sl);
+    const double cx = bx + (4.0 * u) * adx, cy = by + (4.0 * u) * ady;
     for (int i = 0; i < 3; ++i) {
-        const double as = std::fabs(e.s[i].h), al = std::fabs(e.l[i].h);
-        const double w = std::fabs(nh[i]) + (ax * as + ay * al);
-        const double err = ((bx * as + by * al) + 4.0 * u * (adx * as + ady * al)) + 0x1p-102 * w;
+        const double err = (cx * std::fabs(e.s[i].h) + cy * std::fabs(e.l[i].h)) + 0x1p-102 * (std::fabs(nh[i]) + A);
         if (!(err <= 0x1p-62 * std::fabs(e.c[i] + n[i].h) + abs_tol)) return false;
     }
     return true;

@@ -114,31 +114,27 @@ HWY_INLINE PackMask<D, U> step_error_bounded(const SimdOps<D, U>& o, Pack<D, U> 
                                              Pack<D, U> r2, const Pack<D, U>* sh, const Pack<D, U>* lh,
                                              const Pack<D, U>* ec) {
     using V = Pack<D, U>;
-    const V zero = o.k(0.0), one = o.k(1.0), two = o.k(2.0), four = o.k(4.0), u = o.k(0x1p-53);
-    const V twelve_u = o.k(12.0) * u;
+    const V zero = o.k(0.0), one = o.k(1.0), two = o.k(2.0), three = o.k(3.0), four = o.k(4.0), u = o.k(0x1p-53);
+    const V twelve_u = o.k(12.0) * u, two_u = two * u;
     const V ax = Abs(x0), ay = Abs(y0), adx = Abs(dx), ady = Abs(dy);
-    V ps = zero, pl = zero, msl = zero, ml = r2, ww = r2, q1 = zero, dnl = zero, dns = zero, smax = zero,
-      lmax = zero;
+    V smax = zero, lmax = zero, s1 = zero, l1 = zero, nmax = zero;
     for (int i = 0; i < 3; ++i) {
-        const V as = Abs(sh[i]), al = Abs(lh[i]);
-        const V a = ax * as + ay * al, w = Abs(nh[i]) + a, dn = adx * as + ady * al;
-        ps = ps + w * as;
-        pl = pl + w * al;
-        msl = msl + as * al;
-        ml = ml + al * al;
-        ww = ww + w * w;
-        q1 = q1 + dn * dn;
-        dns = dns + dn * as;
-        dnl = dnl + dn * al;
-        smax = Max(smax, as);
+        const V as = Abs(sh[i]), al = Abs(lh[i]), an = Abs(nh[i]);
+        smax = Max(smax, as);  // finite: the same as the scalar ?:
         lmax = Max(lmax, al);
+        nmax = Max(nmax, an);
+        s1 = s1 + as;
+        l1 = l1 + al;
     }
+    const V A = ax * smax + ay * lmax, W = nmax + A, Dn = adx * smax + ady * lmax;
+    const V ps = W * s1, pl = W * l1, msl = smax * l1, ml = lmax * l1 + r2, ww = three * (W * W) + r2;
+    const V q1 = three * (Dn * Dn), dns = Dn * s1, dnl = Dn * l1;
     const V dj = Abs(j11 * j22) + Abs(j12 * j21);
-    auto ok = (two * u) * dj <= o.k(0x1p-10) * Abs(det);
-    const V ad = Abs(det), eps = u + ((two * u) * dj) / ad;
+    auto ok = two_u * dj <= o.k(0x1p-10) * Abs(det);
     const V yk = o.k(1.0 + 0x1p-8);
-    const V y11 = (yk * Abs(j22)) / ad, y12 = (yk * Abs(j12)) / ad;
-    const V y21 = (yk * Abs(j21)) / ad, y22 = (yk * Abs(j11)) / ad;
+    const V iad = yk / Abs(det), eps = u + (two_u * dj) * iad;
+    const V y11 = Abs(j22) * iad, y12 = Abs(j12) * iad;
+    const V y21 = Abs(j21) * iad, y22 = Abs(j11) * iad;
     const V ja11 = ps, ja12 = pl, ja21 = (two * ay) * msl + r2, ja22 = ((two * ax) * msl + (four * ay) * ml) + r2;
     const V e11 = twelve_u * ja11 + two * dns, e12 = twelve_u * ja12 + two * dnl;
     const V e21 = twelve_u * ja21 + (two * msl) * ady, e22 = twelve_u * ja22 + ((two * msl) * adx + (four * ml) * ady);
@@ -149,33 +145,25 @@ HWY_INLINE PackMask<D, U> step_error_bounded(const SimdOps<D, U>& o, Pack<D, U> 
     const V idet = one / ((one - m11) * (one - m22) - m12 * m21);
     const V i11 = ((one - m22) * idet) * yk, i12 = (m12 * idet) * yk, i21 = (m21 * idet) * yk,
             i22 = ((one - m11) * idet) * yk;
-    const V ddx = two * (eps * adx + ((two * u) * (Abs(j12 * F2) + Abs(j22 * F1))) / ad);
-    const V ddy = two * (eps * ady + ((two * u) * (Abs(j21 * F1) + Abs(j11 * F2))) / ad);
-    const V fb1 = ((q1 + ((two * u) * Abs(F1) + o.k(0x1p-98) * ww)) + twelve_u * (ja11 * adx + ja12 * ady)) +
+    const V ddx = two * (eps * adx + (two_u * (Abs(j12 * F2) + Abs(j22 * F1))) * iad);
+    const V ddy = two * (eps * ady + (two_u * (Abs(j21 * F1) + Abs(j11 * F2))) * iad);
+    const V fb1 = ((q1 + (two_u * Abs(F1) + o.k(0x1p-98) * ww)) + twelve_u * (ja11 * adx + ja12 * ady)) +
                   (Abs(j11) * ddx + Abs(j12) * ddy);
-    const V fb2 = ((((two * ady) * dnl) +
-                    ((two * u) * Abs(F2) + o.k(0x1p-98) * (((two * ay) * pl) + r2 * ((ax + ay) + two)))) +
+    const V fb2 = ((((two * ady) * dnl) + (two_u * Abs(F2) + o.k(0x1p-98) * (((two * ay) * pl) + r2 * ((ax + ay) + two)))) +
                    twelve_u * (ja21 * adx + ja22 * ady)) +
                   (Abs(j21) * ddx + Abs(j22) * ddy);
     const V gx = y11 * fb1 + y12 * fb2, gy = y21 * fb1 + y22 * fb2;
     const V b0x = i11 * gx + i12 * gy, b0y = i21 * gx + i22 * gy;
     const V bx = two * b0x, by = two * b0y;
-    V qb1 = zero, qb2 = zero;
-    for (int i = 0; i < 3; ++i) {
-        const V as = Abs(sh[i]), al = Abs(lh[i]);
-        const V t = bx * as + by * al;
-        qb1 = qb1 + t * t;
-        qb2 = qb2 + t * al;
-    }
-    qb2 = qb2 * (two * by);
+    const V T = bx * smax + by * lmax;
+    const V qb1 = three * (T * T), qb2 = (two * by) * (T * l1);
     const V hx = y11 * qb1 + y12 * qb2, hy = y21 * qb1 + y22 * qb2;
     ok = And(ok, And(i11 * hx + i12 * hy <= b0x, i21 * hx + i22 * hy <= b0y));
-    const V nscale = ax * smax + ay * lmax, sl = smax + lmax;
-    const V abs_tol = o.k(0x1p-100) * Select(nscale < sl, nscale, sl);
+    const V sl = smax + lmax, abs_tol = o.k(0x1p-100) * Select(A < sl, A, sl);
+    const V four_u = four * u;
+    const V cx = bx + four_u * adx, cy = by + four_u * ady;
     for (int i = 0; i < 3; ++i) {
-        const V as = Abs(sh[i]), al = Abs(lh[i]);
-        const V w = Abs(nh[i]) + (ax * as + ay * al);
-        const V err = ((bx * as + by * al) + (o.k(4.0) * u) * (adx * as + ady * al)) + o.k(0x1p-102) * w;
+        const V err = (cx * Abs(sh[i]) + cy * Abs(lh[i])) + o.k(0x1p-102) * (Abs(nh[i]) + A);
         ok = And(ok, err <= o.k(0x1p-62) * Abs(ec[i] + nn[i]) + abs_tol);
     }
     return ok;

@@ -27,6 +27,7 @@
 #include "formats/record_reader.hpp"
 #include "formats/json_writer.hpp"
 #include "formats/csv_writer.hpp"
+#include "paths/paths_internal.hpp"
 
 namespace alhazen::cli {
 
@@ -99,6 +100,10 @@ public:
                         const FastResult f = solve_fast(d);
                         s.result.classification = f.classification;
                         s.result.n = f.n;
+                    } else if (opt_.path == Path::certified) {
+                        // solve(q, Path::certified) into the worker's Result, reusing it:
+                        // no Result built, moved and destroyed per record.
+                        paths::solve_certified_into(r.query, opt_.solve, &s.stats, true, s.result);
                     } else {
                         s.result = solve(r.query, opt_.path, opt_.solve, &s.stats);
                     }

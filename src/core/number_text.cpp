@@ -32,6 +32,9 @@
 
 #include <charconv>
 #include <cstring>
+#if defined(__SSE2__) && defined(__x86_64__)
+#include <emmintrin.h>
+#endif
 
 namespace alhazen::core {
 
@@ -117,6 +120,26 @@ char* write_nonfinite(char* p, std::uint64_t bits) noexcept {
 }
 
 
+// Writes the 16 hex digits of w at p, most significant first.  SSE2 (every
+// x86-64): the bytes of the byte-reversed word split into high and low
+// nibbles, interleaved (high first), and mapped to '0'-'9', 'a'-'f' by
+// adding '0' and, where the nibble exceeds 9, 'a' - '0' - 10; elsewhere two
+// digits per table lookup.
+inline void hex16(char* p, std::uint64_t w) noexcept {
+#if defined(__SSE2__) && defined(__x86_64__)
+    const __m128i x = _mm_cvtsi64_si128(static_cast<long long>(__builtin_bswap64(w)));
+    const __m128i m = _mm_set1_epi8(0x0f);
+    const __m128i n = _mm_unpacklo_epi8(_mm_and_si128(_mm_srli_epi16(x, 4), m), _mm_and_si128(x, m));
+    const __m128i letters = _mm_and_si128(_mm_cmpgt_epi8(n, _mm_set1_epi8(9)), _mm_set1_epi8('a' - '0' - 10));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(p), _mm_add_epi8(_mm_add_epi8(n, _mm_set1_epi8('0')), letters));
+#else
+    for (int k = 7; k >= 0; --k) {
+        std::memcpy(p + 2 * k, &hex_pairs.v[2 * (w & 255)], 2);
+        w >>= 8;
+    }
+#endif
+}
+
 int bit_length(u128 v) {
     const unsigned long long hi = static_cast<unsigned long long>(v >> 64), lo = static_cast<unsigned long long>(v);
     if (hi) return 128 - __builtin_clzll(hi);
@@ -154,12 +177,20 @@ char* write_hex_double(char* p, double d) noexcept {
     *p++ = '0';
     *p++ = 'x';
     if (e == 0 && f == 0) return put(p, "0p+0");
-    *p++ = e == 0 ? '0' : '1';
+    const char lead = e == 0 ? '0' : '1';
     if (f != 0) {
-        *p++ = '.';
-        int digits = 13;
-        while ((f & 0xF) == 0) f >>= 4, --digits;
-        for (int i = digits - 1; i >= 0; --i) *p++ = hexdigits[(f >> (4 * i)) & 0xF];
+        // The lead digit, '.' and the 13 digits of f without its trailing
+        // zeros: the 16 digits of f (three leading zeros) written from p - 1,
+        // over the 'x', the lead digit's and the '.''s places, which are then
+        // written again (p - 1 + 16 stays within max_double_text of the start).
+        const int digits = 13 - __builtin_ctzll(f) / 4;
+        hex16(p - 1, f);
+        p[-1] = 'x';
+        p[0] = lead;
+        p[1] = '.';
+        p += 2 + digits;
+    } else {
+        *p++ = lead;
     }
     const int x = e == 0 ? -1022 : e - 1023;
     *p++ = 'p';
@@ -258,23 +289,16 @@ char* write_hex_dyadic(char* p, bool neg, u128 u, int e) noexcept {
     } else {
         // Digits of V = u 2^pad (lead digit then nd fraction digits; V may
         // need 131 bits): the words lo, hi, top of V written right-aligned
-        // into tmp two digits per table lookup, the last `total` kept.
+        // into tmp sixteen digits at a time (hex16), the last `total` kept.
         const int nd = (f + 3) / 4, pad = 4 * nd - f;
         const unsigned long long lo = static_cast<unsigned long long>(u << pad);
         const unsigned long long hi = static_cast<unsigned long long>((u << pad) >> 64);
         const unsigned long long top = pad ? static_cast<unsigned long long>(u >> (128 - pad)) : 0;
         const int total = nd + 1;
         char digits[40];
-        char* q = digits + sizeof digits;
-        auto put16 = [&q](unsigned long long w) {
-            for (int k = 0; k < 8; ++k) {
-                q -= 2;
-                std::memcpy(q, &hex_pairs.v[2 * (w & 255)], 2);
-                w >>= 8;
-            }
-        };
-        put16(lo);
-        if (total > 16) put16(hi);
+        char* q = digits + sizeof digits - 16;
+        hex16(q, lo);
+        if (total > 16) hex16(q -= 16, hi);
         if (total > 32) *--q = hexdigits[top & 15];
         const char* tmp = digits + sizeof digits - total;
         *p++ = tmp[0];

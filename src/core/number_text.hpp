@@ -60,6 +60,9 @@ std::uint64_t ulp_distance(double a, double b) noexcept;
 
 /// Writes `d` in the "%a" form (header) at p, at most max_double_text chars,
 /// no terminator; returns the end.  Byte-equal to glibc's snprintf("%a").
+/// The caller provides max_double_text bytes at p: the fraction's digits
+/// are stored sixteen at a time, so bytes past the returned end (within
+/// max_double_text of p) may be overwritten.
 char* write_hex_double(char* p, double d) noexcept;
 
 /// Returns the text write_hex_double writes.

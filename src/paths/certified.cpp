@@ -61,12 +61,18 @@ constexpr int certified_max_bits = 1000;
 // The rounding test: sets n = RN(v) when certain (interval.hpp).
 bool rounded(const DI& v, double& n) { return di_round_nearest(v, n); }
 
-Result exact_fallback(const Query& q, const SolveOptions& opt, CertifiedStats* st, FallbackReason why) {
+void exact_fallback(const Query& q, const SolveOptions& opt, CertifiedStats* st, FallbackReason why, Result& res) {
     if (st) {
         ++st->solve_fallbacks;
         ++st->fallback_by_reason[static_cast<int>(why)];
     }
-    return solve_exact(q, opt);
+    res = solve_exact(q, opt);
+}
+
+// An Endpoint that is not the default one (text form, no text, zero bits).
+inline bool is_set(const Endpoint& e) noexcept {
+    return e.form() != Endpoint::Form::text || !e.stored_text().empty() || e.negative() || e.mantissa_hi() != 0 ||
+           e.mantissa_lo() != 0 || e.exponent() != 0;
 }
 
 // A closed-form answer (degenerate.hpp): N correctly rounded, rational
@@ -86,7 +92,7 @@ ALHAZEN_INLINE bool closed_answer(const DoubleQuery& q, const FilterValues& fv, 
     for (int i = 0; i < 3; ++i) {
         if (facts.rational[i]) {
             res.enclosure[i].lo = res.enclosure[i].hi = facts.text[i];
-        } else if (!(2.0 * cn.n[i].r <= std::ldexp(1.0, -(opt.bits + 1))) ||
+        } else if (!(2.0 * cn.n[i].r <= exact_pow2(-(opt.bits + 1))) ||
                    !endpoints(cn.n[i], -(opt.bits + 3), res.enclosure[i].lo, res.enclosure[i].hi)) {
             // Too wide for 2^-bits (large |N|, or bits > 100): the same formula in MPFR.
             if (!closed_form_enclosure(q, e, fv.up, ck, i, opt.bits, res.enclosure[i].lo, res.enclosure[i].hi))
@@ -98,15 +104,14 @@ ALHAZEN_INLINE bool closed_answer(const DoubleQuery& q, const FilterValues& fv, 
 }
 
 template <bool F>
-ALHAZEN_INLINE Result certified_kernel(const Query& query, const DoubleQuery& q, const SolveOptions& opt,
-                                       CertifiedStats* st) {
-    Result res;
+ALHAZEN_INLINE void certified_kernel(const Query& query, const DoubleQuery& q, const SolveOptions& opt,
+                                     CertifiedStats* st, Result& res) {
     FilterValues fv;
     FilterReason why = FilterReason::static_bound;
     res.classification = classify_filtered(q, fv, [&query] { return classify(query); }, &why);
     if (st && is_fallback(why)) ++st->classify_fallbacks;
     if (st && why == FilterReason::expansion) ++st->expansion_classified;
-    if (res.classification.status != Status::reflects) return res;
+    if (res.classification.status != Status::reflects) return;
     const Flags fl = res.classification.flags;
     if (!fl.empty()) {
         if (fl.has(Flag::receiver_on_sphere)) {
@@ -116,27 +121,29 @@ ALHAZEN_INLINE Result certified_kernel(const Query& query, const DoubleQuery& q,
             if (opt.want_enclosure)
                 for (int i = 0; i < 3; ++i)
                     res.enclosure[i].lo = res.enclosure[i].hi = core::double_endpoint(q.s[i]);
-            return res;
+            return;
         }
         ClosedKind ck;  // parallel, grazing, pole: closed forms (degenerate.hpp)
-        if (!fv.ok) return exact_fallback(query, opt, st, FallbackReason::scaling);
-        if (!closed_kind_of(fl, ck)) return exact_fallback(query, opt, st, FallbackReason::other_flag);
+        if (!fv.ok) return exact_fallback(query, opt, st, FallbackReason::scaling, res);
+        if (!closed_kind_of(fl, ck)) return exact_fallback(query, opt, st, FallbackReason::other_flag, res);
         bool continued = false;
         if (closed_answer<F>(q, fv, ck, opt, res, continued)) {
             if (st && continued) ++st->continued;
-            return res;
+            return;
         }
-        return exact_fallback(query, opt, st, FallbackReason::closed_form);
+        return exact_fallback(query, opt, st, FallbackReason::closed_form, res);
     }
-    if (!fv.ok) return exact_fallback(query, opt, st, FallbackReason::scaling);
+    if (!fv.ok) return exact_fallback(query, opt, st, FallbackReason::scaling, res);
     const ExactDiffs e = exact_diffs(q, 1.0 / fv.up);
-    if (!e.exact) return exact_fallback(query, opt, st, FallbackReason::scaling);
+    if (!e.exact) return exact_fallback(query, opt, st, FallbackReason::scaling, res);
     PlaneApprox pa = plane_solve<F>(fv);
     if (!pa.ok) parallel_start(fv, pa.x, pa.y);
     const Refined rf = refine_xy<F>(e, fv, pa.x, pa.y, pa.ok ? 6 : 10, 0x1p-20);
-    if (!rf.converged) return exact_fallback(query, opt, st, FallbackReason::convergence);
+    if (!rf.converged) return exact_fallback(query, opt, st, FallbackReason::convergence, res);
     CertifiedN cn;
-    if (!certify_root<F>(q, e, fv.up, rf.x, rf.y, cn)) return exact_fallback(query, opt, st, FallbackReason::certificate);
+    const double wmax = exact_pow2(-(opt.bits + 1));  // 2r <= 2^-(bits+1): width <= 2^-bits
+    if (!certify_root<F>(q, e, fv.up, rf.x, rf.y, cn)) return exact_fallback(query, opt, st, FallbackReason::certificate,
+                                                                             res);
     // Rounding and enclosures per coordinate; a coordinate the double-double enclosure does not
     // decide (rounding) or serve (width, range) is continued in MPFR from the certified box
     // (continuation.hpp) once y* is proved irrational.
@@ -155,7 +162,7 @@ ALHAZEN_INLINE Result certified_kernel(const Query& query, const DoubleQuery& q,
             continue;
         }
         if (opt.want_enclosure) {
-            if (!(2.0 * cn.n[i].r <= std::ldexp(1.0, -(opt.bits + 1))) ||
+            if (!(2.0 * cn.n[i].r <= wmax) ||
                 !endpoints(cn.n[i], -(opt.bits + 3), res.enclosure[i].lo, res.enclosure[i].hi))
                 redo = redo_enclosure[i] = true;
         }
@@ -168,46 +175,77 @@ ALHAZEN_INLINE Result certified_kernel(const Query& query, const DoubleQuery& q,
     const bool irrational = why == FilterReason::expansion
                                 ? tangent_line_root_irrational(q) || quartic_has_no_rational_root(q)
                                 : quartic_has_no_rational_root(q) || tangent_line_root_irrational(q);
-    if (!irrational) return exact_fallback(query, opt, st, FallbackReason::irrationality);
+    if (!irrational) return exact_fallback(query, opt, st, FallbackReason::irrationality, res);
     if (redo) {
         const CertifiedBox box{rf.x, rf.y, cn.xs, cn.ys};
         if (!continue_in_mpfr(q, e, fv.up, box, opt.bits, opt.want_enclosure, redo_round, redo_enclosure, res))
-            return exact_fallback(query, opt, st, redo_why);
+            return exact_fallback(query, opt, st, redo_why, res);
         if (st) ++st->continued;
     }
     res.n_exact = false;
-    return res;
 }
 
-using CertFn = Result (*)(const Query&, const DoubleQuery&, const SolveOptions&, CertifiedStats*);
+using CertFn = void (*)(const Query&, const DoubleQuery&, const SolveOptions&, CertifiedStats*, Result&);
 
-Result cert_generic(const Query& qq, const DoubleQuery& q, const SolveOptions& o, CertifiedStats* s) {
-    return certified_kernel<false>(qq, q, o, s);
+void cert_generic(const Query& qq, const DoubleQuery& q, const SolveOptions& o, CertifiedStats* s, Result& r) {
+    certified_kernel<false>(qq, q, o, s, r);
 }
 
-ALHAZEN_TARGET_FMA Result cert_fma(const Query& qq, const DoubleQuery& q, const SolveOptions& o, CertifiedStats* s) {
-    return certified_kernel<true>(qq, q, o, s);
+ALHAZEN_TARGET_FMA void cert_fma(const Query& qq, const DoubleQuery& q, const SolveOptions& o, CertifiedStats* s,
+                                 Result& r) {
+    certified_kernel<true>(qq, q, o, s, r);
+}
+
+// Makes `r` equal to a default Result, keeping its storage (no allocation;
+// members already at their defaults are not touched).
+void reset_result(Result& r) noexcept {
+    r.classification = Classification{};
+    r.n = {};
+    for (Enclosure& e : r.enclosure) {
+        if (is_set(e.lo)) e.lo = Endpoint();
+        if (is_set(e.hi)) e.hi = Endpoint();
+    }
+    r.n_exact = false;
+    r.has_algebraic = false;
+    AlgebraicDescription& a = r.algebraic;
+    if (!a.kind.empty() || !a.factor.empty() || !a.lo.empty() || !a.hi.empty() || !a.x_expression.empty())
+        a = AlgebraicDescription{};
+    r.error.clear();
 }
 
 }  // namespace
 
 Result solve_certified_generic(const Query& query, const SolveOptions& opt, CertifiedStats* stats) {
-    return solve_certified_with(query, opt, stats, false);
+    Result r;
+    solve_certified_into(query, opt, stats, false, r);
+    return r;
 }
 
 Result solve_certified_with(const Query& query, const SolveOptions& opt, CertifiedStats* stats, bool allow_fma) {
+    Result r;
+    solve_certified_into(query, opt, stats, allow_fma, r);
+    return r;
+}
+
+void solve_certified_into(const Query& query, const SolveOptions& opt, CertifiedStats* stats, bool allow_fma,
+                          Result& out) {
     require_finite(query);  // NaN / infinity: std::invalid_argument naming the field, as on every path
     if (stats) ++stats->queries;
-    if (opt.bits < 1 || opt.bits > max_bits) return solve_exact(query, opt);  // throws the exact path's error
+    if (opt.bits < 1 || opt.bits > max_bits) {
+        out = solve_exact(query, opt);  // throws the exact path's error
+        return;
+    }
     const std::optional<DoubleQuery> q = to_double_query(query);
     if (!q) {
         if (stats) ++stats->non_double_inputs;
-        return solve_exact(query, opt);
+        out = solve_exact(query, opt);
+        return;
     }
     if (opt.want_algebraic || opt.bits > certified_max_bits)
-        return exact_fallback(query, opt, stats, FallbackReason::options);
+        return exact_fallback(query, opt, stats, FallbackReason::options, out);
     static const CertFn impl = pick_instantiation(&cert_generic, &cert_fma);  // thread-safe one-time choice
-    return (allow_fma ? impl : &cert_generic)(query, *q, opt, stats);
+    reset_result(out);
+    (allow_fma ? impl : &cert_generic)(query, *q, opt, stats, out);
 }
 
 }  // namespace paths

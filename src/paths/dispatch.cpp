@@ -64,7 +64,10 @@ std::vector<Result> solve_batch(const std::vector<Query>& queries, Path path, co
     std::vector<WorkerStats> per_worker(t);
     parallel::parallel_for(queries.size(), t, [&](std::size_t i, unsigned w) {
         try {
-            out[i] = solve(queries[i], path, opt, &per_worker[w].s);
+            if (path == Path::certified)
+                paths::solve_certified_into(queries[i], opt, &per_worker[w].s, true, out[i]);  // in place
+            else
+                out[i] = solve(queries[i], path, opt, &per_worker[w].s);
         } catch (...) {
             // This record's outcome only (types.hpp, Result::error).  Should even the
             // reason's text not fit in memory, a short one (no allocation) is kept.

@@ -50,7 +50,7 @@ inline i128 floor_sum_lower(double a, double b, double c) {
 // Outward-rounded endpoints of [c - r, c + r] on the grid 2^g (g = -(bits+3));
 // false when out of range.
 inline bool endpoints(const DI& v, int g, Endpoint& lo, Endpoint& hi) {
-    const double s = std::ldexp(1.0, -g);
+    const double s = exact_pow2(-g);
     const double H = v.m.h * s, Lo = v.m.l * s, Rd = v.r * s;
     if (!(std::fabs(H) < 0x1p125) || !(Rd < 0x1p60)) return false;
     const i128 klo = floor_sum_lower(H, Lo, -Rd);

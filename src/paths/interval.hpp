@@ -146,6 +146,17 @@ ALHAZEN_INLINE DI di_sqrt(const DI& a) noexcept {
     return z;
 }
 
+// 2^e, the value std::ldexp(1.0, e) returns, without the library call when
+// it is a normal double (the certified path's enclosure
+// scales, its rounding gaps of normal doubles).
+inline double exact_pow2(int e) noexcept {
+    if (e < -1022 || e > 1023) return std::ldexp(1.0, e);
+    const std::uint64_t b = static_cast<std::uint64_t>(e + 1023) << 52;
+    double d;
+    std::memcpy(&d, &b, sizeof d);
+    return d;
+}
+
 /// The rounding test (docs/paths.md, "Certified path", step 6): returns
 /// true and n = RN(v) for every v in a when certain: n = RN(m.h + m.l) and
 /// |v - n| below half the smaller gap from n to its neighbours (strict: no
@@ -160,7 +171,7 @@ ALHAZEN_INLINE bool di_round_nearest(const DI& a, double& n) noexcept {
     std::memcpy(&bits, &n, sizeof bits);
     const int be = static_cast<int>((bits >> 52) & 0x7ff);  // normal: |n| >= 2^-1000
     const bool pow2 = (bits & ((1ull << 52) - 1)) == 0;
-    const double gap = std::ldexp(1.0, be - 1075 - (pow2 ? 1 : 0));
+    const double gap = exact_pow2(be - 1075 - (pow2 ? 1 : 0));
     return dist < 0.5 * gap;
 }
 

@@ -35,6 +35,14 @@ inline constexpr std::size_t fast_block_size = 256;
 /// or not; same contract as solve_certified.
 Result solve_certified_with(const Query& q, const SolveOptions& opt, CertifiedStats* stats, bool allow_fma);
 
+/// Sets `out` to what solve_certified_with(q, opt, stats, allow_fma) returns,
+/// member for member, reusing out's storage: the record pipeline's and
+/// solve_batch's call, without a Result built, moved and destroyed per
+/// query (the binary endpoints of the common answer allocate nothing).
+/// Throws what solve_certified throws; `out` is then valid but unspecified.
+void solve_certified_into(const Query& q, const SolveOptions& opt, CertifiedStats* stats, bool allow_fma,
+                          Result& out);
+
 /// solve_certified computed by the instantiation without FMA.
 Result solve_certified_generic(const Query& q, const SolveOptions& opt, CertifiedStats* stats);
 

@@ -14,6 +14,10 @@
 // writing back what is already in the page cache (sync_file_range with
 // SYNC_FILE_RANGE_WRITE: asynchronous, no data or durability change; the
 // final fsync still decides), so the disk works while the program computes.
+// Large pieces (direct_bytes or more, e.g. a pipeline chunk's output) are
+// written to the descriptor after flushing the stream, not copied through
+// its buffer (a memcpy of every output byte saved: ~385 instructions per
+// certified JSONL record, callgrind).
 #include "formats/output_file.hpp"
 
 #include <fcntl.h>
@@ -115,6 +119,8 @@ mode_t current_umask() {
 }
 
 constexpr std::size_t buffer_size = 1 << 20;
+// A write() of at least this many bytes bypasses the stream's buffer.
+constexpr std::size_t direct_bytes = 64 << 10;
 // Bytes between two early write-back requests (file comment).
 constexpr std::uint64_t writeback_bytes = std::uint64_t{8} << 20;
 
@@ -334,7 +340,28 @@ bool OutputFile::write(std::string_view bytes) {
     if (!stream_ || errno_) return false;
     if (bytes.empty()) return true;
     errno = 0;
-    if (std::fwrite(bytes.data(), 1, bytes.size(), stream_) != bytes.size()) {
+    if (bytes.size() >= direct_bytes) {
+        // A large piece (a pipeline chunk's output) goes to the descriptor
+        // directly after what the stream holds, instead of being copied into
+        // its buffer first: the same bytes in the same order.
+        if (std::fflush(stream_) != 0) {
+            record_error(errno);
+            return false;
+        }
+        const int fd = fileno(stream_);
+        const char* p = bytes.data();
+        std::size_t left = bytes.size();
+        while (left) {
+            const ssize_t w = ::write(fd, p, left);
+            if (w < 0) {
+                if (errno == EINTR) continue;
+                record_error(errno);
+                return false;
+            }
+            p += w;
+            left -= static_cast<std::size_t>(w);
+        }
+    } else if (std::fwrite(bytes.data(), 1, bytes.size(), stream_) != bytes.size()) {
         record_error(errno);
         return false;
     }

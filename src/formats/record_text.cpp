@@ -23,10 +23,17 @@ namespace alhazen::formats {
 
 namespace {
 
-// Appends [p, end) of a stack buffer.
+// Appends [p, end) of a stack buffer: flushed into the output only when
+// the next item might not fit (room()), so a record of binary endpoints is
+// one append.
 struct Buf {
-    char b[2 * core::max_dyadic_text + 64];
+    char b[4096];
     char* p = b;
+    // Makes room for n more bytes (n <= sizeof b - 64: what precedes an
+    // enclosure, at most ~450 bytes, always fits before a flush).
+    void room(std::string& out, std::size_t n) {
+        if (static_cast<std::size_t>(b + sizeof b - p) < n) flush(out);
+    }
     void put(const char* s) {
         const std::size_t n = std::strlen(s);
         std::memcpy(p, s, n);
@@ -122,14 +129,13 @@ void append_result_json(std::string& out, std::uint64_t line, const Result& r, b
         b.put(']');
         if (with_enclosure) {
             b.put(",\"enclosure\":[");
-            b.flush(out);  // each coordinate's two endpoints fit the buffer
             for (int i = 0; i < 3; ++i) {
+                b.room(out, 2 * core::max_dyadic_text + 16);  // a coordinate's two endpoints fit
                 b.put(i ? ",[" : "[");
                 endpoint(b, out, r.enclosure[i].lo, true);
                 b.put(',');
                 endpoint(b, out, r.enclosure[i].hi, true);
                 b.put(']');
-                b.flush(out);
             }
             b.put(r.n_exact ? "],\"exact\":true" : "],\"exact\":false");
         }
@@ -182,13 +188,12 @@ void result_csv_cells(Buf& b, std::string& out, const Result& r, bool with_enclo
         b.p = core::write_shortest_decimal(b.p, r.n[i]);
     }
     if (with_enclosure) {
-        b.flush(out);  // each coordinate's two endpoints fit the buffer
         for (int i = 0; i < 3; ++i) {
+            b.room(out, 2 * core::max_dyadic_text + 16);  // a coordinate's two endpoints fit
             b.put(',');
             endpoint(b, out, r.enclosure[i].lo, false);
             b.put(',');
             endpoint(b, out, r.enclosure[i].hi, false);
-            b.flush(out);
         }
         b.put(r.n_exact ? ",true" : ",false");
     } else {

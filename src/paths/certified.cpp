@@ -61,12 +61,15 @@ constexpr int certified_max_bits = 1000;
 // The rounding test: sets n = RN(v) when certain (interval.hpp).
 bool rounded(const DI& v, double& n) { return di_round_nearest(v, n); }
 
-void exact_fallback(const Query& q, const SolveOptions& opt, CertifiedStats* st, FallbackReason why, Result& res) {
+// Sets res to the exact path's answer; returns true (the kernel's "answered
+// by the exact path").
+bool exact_fallback(const Query& q, const SolveOptions& opt, CertifiedStats* st, FallbackReason why, Result& res) {
     if (st) {
         ++st->solve_fallbacks;
         ++st->fallback_by_reason[static_cast<int>(why)];
     }
     res = solve_exact(q, opt);
+    return true;
 }
 
 // An Endpoint that is not the default one (text form, no text, zero bits).
@@ -104,14 +107,14 @@ ALHAZEN_INLINE bool closed_answer(const DoubleQuery& q, const FilterValues& fv, 
 }
 
 template <bool F>
-ALHAZEN_INLINE void certified_kernel(const Query& query, const DoubleQuery& q, const SolveOptions& opt,
+ALHAZEN_INLINE bool certified_kernel(const Query& query, const DoubleQuery& q, const SolveOptions& opt,
                                      CertifiedStats* st, Result& res) {
     FilterValues fv;
     FilterReason why = FilterReason::static_bound;
     res.classification = classify_filtered(q, fv, [&query] { return classify(query); }, &why);
     if (st && is_fallback(why)) ++st->classify_fallbacks;
     if (st && why == FilterReason::expansion) ++st->expansion_classified;
-    if (res.classification.status != Status::reflects) return;
+    if (res.classification.status != Status::reflects) return false;
     const Flags fl = res.classification.flags;
     if (!fl.empty()) {
         if (fl.has(Flag::receiver_on_sphere)) {
@@ -121,7 +124,7 @@ ALHAZEN_INLINE void certified_kernel(const Query& query, const DoubleQuery& q, c
             if (opt.want_enclosure)
                 for (int i = 0; i < 3; ++i)
                     res.enclosure[i].lo = res.enclosure[i].hi = core::double_endpoint(q.s[i]);
-            return;
+            return false;
         }
         ClosedKind ck;  // parallel, grazing, pole: closed forms (degenerate.hpp)
         if (!fv.ok) return exact_fallback(query, opt, st, FallbackReason::scaling, res);
@@ -129,7 +132,7 @@ ALHAZEN_INLINE void certified_kernel(const Query& query, const DoubleQuery& q, c
         bool continued = false;
         if (closed_answer<F>(q, fv, ck, opt, res, continued)) {
             if (st && continued) ++st->continued;
-            return;
+            return false;
         }
         return exact_fallback(query, opt, st, FallbackReason::closed_form, res);
     }
@@ -183,34 +186,38 @@ ALHAZEN_INLINE void certified_kernel(const Query& query, const DoubleQuery& q, c
         if (st) ++st->continued;
     }
     res.n_exact = false;
+    return false;
 }
 
-using CertFn = void (*)(const Query&, const DoubleQuery&, const SolveOptions&, CertifiedStats*, Result&);
+using CertFn = bool (*)(const Query&, const DoubleQuery&, const SolveOptions&, CertifiedStats*, Result&);
 
-void cert_generic(const Query& qq, const DoubleQuery& q, const SolveOptions& o, CertifiedStats* s, Result& r) {
-    certified_kernel<false>(qq, q, o, s, r);
+bool cert_generic(const Query& qq, const DoubleQuery& q, const SolveOptions& o, CertifiedStats* s, Result& r) {
+    return certified_kernel<false>(qq, q, o, s, r);
 }
 
-ALHAZEN_TARGET_FMA void cert_fma(const Query& qq, const DoubleQuery& q, const SolveOptions& o, CertifiedStats* s,
+ALHAZEN_TARGET_FMA bool cert_fma(const Query& qq, const DoubleQuery& q, const SolveOptions& o, CertifiedStats* s,
                                  Result& r) {
-    certified_kernel<true>(qq, q, o, s, r);
+    return certified_kernel<true>(qq, q, o, s, r);
 }
 
-// Makes `r` equal to a default Result, keeping its storage (no allocation;
-// members already at their defaults are not touched).
-void reset_result(Result& r) noexcept {
+// Sets every member of `r` but the enclosures to its default, keeping the
+// storage (no allocation; members already at their defaults untouched).
+void reset_but_enclosures(Result& r) noexcept {
     r.classification = Classification{};
     r.n = {};
-    for (Enclosure& e : r.enclosure) {
-        if (is_set(e.lo)) e.lo = Endpoint();
-        if (is_set(e.hi)) e.hi = Endpoint();
-    }
     r.n_exact = false;
     r.has_algebraic = false;
     AlgebraicDescription& a = r.algebraic;
     if (!a.kind.empty() || !a.factor.empty() || !a.lo.empty() || !a.hi.empty() || !a.x_expression.empty())
         a = AlgebraicDescription{};
     r.error.clear();
+}
+
+void clear_enclosures(Result& r) noexcept {
+    for (Enclosure& e : r.enclosure) {
+        if (is_set(e.lo)) e.lo = Endpoint();
+        if (is_set(e.hi)) e.hi = Endpoint();
+    }
 }
 
 }  // namespace
@@ -241,11 +248,20 @@ void solve_certified_into(const Query& query, const SolveOptions& opt, Certified
         out = solve_exact(query, opt);
         return;
     }
-    if (opt.want_algebraic || opt.bits > certified_max_bits)
-        return exact_fallback(query, opt, stats, FallbackReason::options, out);
+    if (opt.want_algebraic || opt.bits > certified_max_bits) {
+        exact_fallback(query, opt, stats, FallbackReason::options, out);
+        return;
+    }
     static const CertFn impl = pick_instantiation(&cert_generic, &cert_fma);  // thread-safe one-time choice
-    reset_result(out);
-    (allow_fma ? impl : &cert_generic)(query, *q, opt, stats, out);
+    // The kernel's own answer (not the exact path's) writes all three
+    // enclosures exactly when it reflects and opt.want_enclosure (the
+    // continuation in MPFR writes those it redoes), and none otherwise: so
+    // the enclosures are reset only when they are not written (no endpoint
+    // reset and then assigned again on the common answer).
+    reset_but_enclosures(out);
+    if (!(allow_fma ? impl : &cert_generic)(query, *q, opt, stats, out) &&
+        !(out.classification.status == Status::reflects && opt.want_enclosure))
+        clear_enclosures(out);
 }
 
 }  // namespace paths

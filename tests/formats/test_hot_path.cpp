@@ -1,6 +1,7 @@
 // The hot path of `solve` and `classify` (docs/threads.md, "The record
 // pipeline"): what a worker does per record — formats::parse_record_line,
-// alhazen::solve / classify, the buffer writers — makes no heap allocation
+// paths::solve_certified_into (certified; its Result reused) / alhazen::solve
+// / classify, the buffer writers — makes no heap allocation
 // in steady state (after one warm-up pass has grown the buffers), on the fast
 // and the certified path, JSON Lines and CSV, hex-float input and decimal
 // input read as binary64.  Allocations are counted by interposing malloc,
@@ -24,6 +25,7 @@
 #include "formats/csv_writer.hpp"
 #include "formats/json_writer.hpp"
 #include "formats/record_reader.hpp"
+#include "paths/paths_internal.hpp"
 #include "hardening/process.hpp"
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
@@ -117,7 +119,10 @@ void pass(const std::vector<std::string>& lines, Path path, NumberMode mode, Wri
                 *reference += (w == Writer::json ? formats::classification_json(rec.line, c)
                                                  : formats::classification_csv_row(rec.line, c)) + "\n";
         } else {
-            res = solve(rec.query, path, opt);
+            if (path == Path::certified)
+                paths::solve_certified_into(rec.query, opt, nullptr, true, res);  // what solve's worker calls
+            else
+                res = solve(rec.query, path, opt);
             if (w == Writer::json)
                 formats::append_result_json(out, rec.line, res, opt.want_enclosure);
             else

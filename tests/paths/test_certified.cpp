@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "alhazen/alhazen.hpp"
@@ -231,4 +232,69 @@ BOOST_AUTO_TEST_CASE(certified_non_double_inputs_and_batches) {
     BOOST_TEST(s2.queries == qs.size());
     BOOST_TEST(s1.solve_fallbacks == s2.solve_fallbacks);
     BOOST_TEST(s1.classify_fallbacks == s2.classify_fallbacks);
+}
+
+// paths::solve_certified_into (the record pipeline's and solve_batch's call) reuses one Result
+// for every query: whatever the previous query left in it (enclosures of binary or text form,
+// an algebraic description, a non-reflecting status), the result must be what a fresh
+// solve_certified returns, member for member, and the exact path's status, flags and N.
+BOOST_AUTO_TEST_CASE(certified_into_a_reused_result) {
+    const std::uint64_t seed = alhazen_test::test_seed("certified_into_a_reused_result", 0xce4b);
+    SolveOptions plain, no_enclosure, bits1000, algebraic, bits7;
+    no_enclosure.want_enclosure = false;
+    bits1000.bits = 1000;  // beyond the certificate: the exact path, text endpoints
+    algebraic.want_algebraic = true;
+    bits7.bits = 7;
+    const SolveOptions* const options[] = {&plain, &no_enclosure, &plain, &bits7, &algebraic, &plain, &bits1000};
+    std::vector<Query> qs;
+    for (datasets::Family f : datasets::all_families())
+        for (int i = 0; i < 6; ++i) qs.push_back(to_query(datasets::make_case(f, seed, static_cast<std::uint64_t>(i))));
+    const NumberParse third = parse_number("1/3");  // not a binary64 value: the exact path
+    BOOST_TEST_REQUIRE(third.ok);
+    Query rational = qs.front();
+    rational.s[0] = third.value;
+    qs.insert(qs.begin() + static_cast<long>(qs.size() / 2), rational);
+    Result reused;
+    long checked = 0, with_enclosure = 0, non_reflecting = 0;
+    for (std::size_t k = 0; k < qs.size(); ++k) {
+        const SolveOptions& o = *options[k % (sizeof options / sizeof options[0])];
+        CertifiedStats s_into, s_fresh;
+        paths::solve_certified_into(qs[k], o, &s_into, true, reused);
+        const Result fresh = solve_certified(qs[k], o, &s_fresh);
+        const Result exact = solve_exact(qs[k], o);
+        BOOST_TEST_CONTEXT("query " << k) {
+            BOOST_TEST(reused.classification.status == fresh.classification.status);
+            BOOST_TEST(reused.classification.flags.bits == fresh.classification.flags.bits);
+            BOOST_TEST(reused.classification.status == exact.classification.status);
+            BOOST_TEST(reused.classification.flags.bits == exact.classification.flags.bits);
+            BOOST_TEST(std::memcmp(reused.n.data(), fresh.n.data(), sizeof(double) * 3) == 0);
+            BOOST_TEST(std::memcmp(reused.n.data(), exact.n.data(), sizeof(double) * 3) == 0);
+            BOOST_TEST(reused.n_exact == exact.n_exact);
+            BOOST_TEST(reused.has_algebraic == fresh.has_algebraic);
+            BOOST_TEST(reused.algebraic.kind == fresh.algebraic.kind);
+            BOOST_TEST(reused.algebraic.factor == fresh.algebraic.factor);
+            BOOST_TEST(reused.algebraic.lo == fresh.algebraic.lo);
+            BOOST_TEST(reused.algebraic.hi == fresh.algebraic.hi);
+            BOOST_TEST(reused.algebraic.x_expression == fresh.algebraic.x_expression);
+            BOOST_TEST(reused.error == fresh.error);
+            for (int i = 0; i < 3; ++i) {
+                for (const auto& [a, b] : {std::pair<const Endpoint*, const Endpoint*>{&reused.enclosure[i].lo,
+                                                                                      &fresh.enclosure[i].lo},
+                                           {&reused.enclosure[i].hi, &fresh.enclosure[i].hi}}) {
+                    BOOST_TEST(a->empty() == b->empty());
+                    BOOST_TEST(int(a->form()) == int(b->form()));
+                    BOOST_TEST(a->text() == b->text());
+                }
+            }
+            BOOST_TEST(s_into.queries == s_fresh.queries);
+            BOOST_TEST(s_into.solve_fallbacks == s_fresh.solve_fallbacks);
+        }
+        ++checked;
+        if (fresh.classification.status != Status::reflects) ++non_reflecting;
+        if (!fresh.enclosure[0].empty()) ++with_enclosure;
+    }
+    // The sequence exercised every transition (answers with and without enclosures).
+    BOOST_TEST(with_enclosure > 0);
+    BOOST_TEST(non_reflecting > 0);
+    BOOST_TEST_MESSAGE("reused-result queries compared: " << checked);
 }

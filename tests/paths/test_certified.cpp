@@ -263,9 +263,9 @@ BOOST_AUTO_TEST_CASE(certified_into_a_reused_result) {
         const Result fresh = solve_certified(qs[k], o, &s_fresh);
         const Result exact = solve_exact(qs[k], o);
         BOOST_TEST_CONTEXT("query " << k) {
-            BOOST_TEST(reused.classification.status == fresh.classification.status);
+            BOOST_TEST(int(reused.classification.status) == int(fresh.classification.status));
             BOOST_TEST(reused.classification.flags.bits == fresh.classification.flags.bits);
-            BOOST_TEST(reused.classification.status == exact.classification.status);
+            BOOST_TEST(int(reused.classification.status) == int(exact.classification.status));
             BOOST_TEST(reused.classification.flags.bits == exact.classification.flags.bits);
             BOOST_TEST(std::memcmp(reused.n.data(), fresh.n.data(), sizeof(double) * 3) == 0);
             BOOST_TEST(std::memcmp(reused.n.data(), exact.n.data(), sizeof(double) * 3) == 0);
@@ -291,7 +291,7 @@ BOOST_AUTO_TEST_CASE(certified_into_a_reused_result) {
         }
         ++checked;
         if (fresh.classification.status != Status::reflects) ++non_reflecting;
-        if (!fresh.enclosure[0].empty()) ++with_enclosure;
+        if (!fresh.enclosure[0].lo.empty()) ++with_enclosure;
     }
     // The sequence exercised every transition (answers with and without enclosures).
     BOOST_TEST(with_enclosure > 0);

@@ -138,10 +138,27 @@ Result solve(const Query& q, Path path, const SolveOptions& opt = {}, CertifiedS
 std::vector<Result> solve_batch(const std::vector<Query>& queries, Path path, const SolveOptions& opt = {},
                                 unsigned threads = 0, CertifiedStats* stats = nullptr);
 
+/// Writes solve_batch(queries, path, opt, threads, stats) into `out` (resized
+/// to queries.size(); every slot overwritten, whatever an earlier call left
+/// in it), reusing out's storage: once its capacity suffices no Result is
+/// allocated, so a caller that solves batch after batch pays for fresh
+/// memory (page faults, on some machines ~1 ns per byte) only once.  Same
+/// values, errors and exceptions as solve_batch; on the exception `out` is
+/// unchanged.
+void solve_batch_into(const std::vector<Query>& queries, std::vector<Result>& out, Path path,
+                      const SolveOptions& opt = {}, unsigned threads = 0, CertifiedStats* stats = nullptr);
+
 /// Returns, in input order, solve_fast(queries[i]) for every i (bit for
 /// bit), computed by solve_fast_soa in blocks of 256 queries on `threads`
 /// worker threads (0 = all cores); rethrows the exception of the smallest
 /// index whose solve_fast throws.
 std::vector<FastResult> solve_fast_batch(const std::vector<DoubleQuery>& queries, unsigned threads = 0);
+
+/// Writes solve_fast_batch(queries, threads) into `out` (resized to
+/// queries.size(), every slot overwritten), reusing out's storage; the same
+/// bits and the same exception as solve_fast_batch (then the slots before
+/// the failing block's are written, the others unspecified).
+void solve_fast_batch_into(const std::vector<DoubleQuery>& queries, std::vector<FastResult>& out,
+                           unsigned threads = 0);
 
 }  // namespace alhazen

@@ -215,6 +215,7 @@ int run(int argc, char** argv) {
         volatile double sink = 0;
         Row row;
         row.family = f;
+        std::vector<FastResult> fb1(n);  // reused by every rep (solve_fast_batch_into)
         for (std::uint64_t r = 0; r < reps; ++r) {
             t_seed.push_back(time_ns(n, [&] {
                 for (const auto& q : dq) sink = sink + paths::solve_seed(q).n[0];
@@ -222,7 +223,7 @@ int run(int argc, char** argv) {
             t_fast.push_back(time_ns(n, [&] {
                 for (const auto& q : dq) sink = sink + solve_fast(q).n[0];
             }));
-            t_fastb.push_back(time_ns(n, [&] { sink = sink + solve_fast_batch(dq, 1).back().n[0]; }));
+            t_fastb.push_back(time_ns(n, [&] { solve_fast_batch_into(dq, fb1, 1); sink = sink + fb1.back().n[0]; }));
             CertifiedStats st;
             t_cert.push_back(time_ns(n, [&] {
                 for (const auto& q : qs) sink = sink + solve_certified(q, SolveOptions{}, &st).n[0];
@@ -239,11 +240,18 @@ int run(int argc, char** argv) {
         std::vector<Query> qsb;
         for (std::size_t k = 0, m = repeat_of(median(t_fast)); k < m; ++k) dqb.insert(dqb.end(), dq.begin(), dq.end());
         for (std::size_t k = 0, m = repeat_of(median(t_cert)); k < m; ++k) qsb.insert(qsb.end(), qs.begin(), qs.end());
+        // The output vectors are built before the timing and reused by every
+        // call (solve_*_into): what is timed is the solving, not the first
+        // touch of fresh output memory, whose page faults (~5 us per 4 KiB
+        // page on the development VM) would otherwise be most of a cheap
+        // family's batch time, and serial (docs/paths.md, "Benchmark").
+        std::vector<FastResult> fout(dqb.size());
+        std::vector<Result> cres(qsb.size());
         for (std::uint64_t r = 0; r < reps; ++r) {
-            t_fb1.push_back(time_ns(dqb.size(), [&] { sink = sink + solve_fast_batch(dqb, 1).back().n[0]; }));
-            t_fbT.push_back(time_ns(dqb.size(), [&] { sink = sink + solve_fast_batch(dqb, batch_threads).back().n[0]; }));
-            t_cb1.push_back(time_ns(qsb.size(), [&] { sink = sink + solve_batch(qsb, Path::certified, {}, 1).back().n[0]; }));
-            t_cbT.push_back(time_ns(qsb.size(), [&] { sink = sink + solve_batch(qsb, Path::certified, {}, batch_threads).back().n[0]; }));
+            t_fb1.push_back(time_ns(dqb.size(), [&] { solve_fast_batch_into(dqb, fout, 1); sink = sink + fout.back().n[0]; }));
+            t_fbT.push_back(time_ns(dqb.size(), [&] { solve_fast_batch_into(dqb, fout, batch_threads); sink = sink + fout.back().n[0]; }));
+            t_cb1.push_back(time_ns(qsb.size(), [&] { solve_batch_into(qsb, cres, Path::certified, {}, 1); sink = sink + cres.back().n[0]; }));
+            t_cbT.push_back(time_ns(qsb.size(), [&] { solve_batch_into(qsb, cres, Path::certified, {}, batch_threads); sink = sink + cres.back().n[0]; }));
         }
         // Exact on the sample, and the error figures against it.
         const std::size_t ne = static_cast<std::size_t>(std::min(exact_count, count));

@@ -51,10 +51,13 @@ Result solve(const Query& q, Path path, const SolveOptions& opt, CertifiedStats*
     throw std::invalid_argument("unknown path");
 }
 
-std::vector<Result> solve_batch(const std::vector<Query>& queries, Path path, const SolveOptions& opt,
-                                unsigned threads, CertifiedStats* stats) {
+void solve_batch_into(const std::vector<Query>& queries, std::vector<Result>& out, Path path,
+                      const SolveOptions& opt, unsigned threads, CertifiedStats* stats) {
     check_options(opt);  // the documented exception, before any worker starts
-    std::vector<Result> out(queries.size());
+    // Slots kept from an earlier call are overwritten whole (solve_certified_into
+    // resets what its answer does not write; the other paths assign a fresh
+    // Result), so a reused vector gives the same values as a fresh one.
+    out.resize(queries.size());
     unsigned t = parallel::resolve_threads(threads, queries.size());
     // One cache line per worker: the counters are written on every query,
     // and adjacent counters would bounce a shared line between the cores.
@@ -81,18 +84,31 @@ std::vector<Result> solve_batch(const std::vector<Query>& queries, Path path, co
     });
     if (stats)
         for (const auto& w : per_worker) stats->add(w.s);
+}
+
+std::vector<Result> solve_batch(const std::vector<Query>& queries, Path path, const SolveOptions& opt,
+                                unsigned threads, CertifiedStats* stats) {
+    check_options(opt);  // before the output vector is built
+    std::vector<Result> out;
+    solve_batch_into(queries, out, path, opt, threads, stats);
     return out;
 }
 
-std::vector<FastResult> solve_fast_batch(const std::vector<DoubleQuery>& queries, unsigned threads) {
+void solve_fast_batch_into(const std::vector<DoubleQuery>& queries, std::vector<FastResult>& out, unsigned threads) {
     // Blocks of fast_block_size queries through solve_fast_soa (the SIMD path, fast_soa.cpp); a
     // block's exception is its first failing query's, so the smallest failing index's is rethrown.
-    std::vector<FastResult> out(queries.size());
+    // Every slot is written by its block (FastResult has no state an earlier call could leave).
+    out.resize(queries.size());
     const std::size_t bs = paths::fast_block_size, blocks = (queries.size() + bs - 1) / bs;
     parallel::parallel_for(blocks, parallel::resolve_threads(threads, blocks), [&](std::size_t b, unsigned) {
         const std::size_t i = b * bs, m = queries.size() - i < bs ? queries.size() - i : bs;
         paths::solve_fast_block(queries.data() + i, m, out.data() + i);
     });
+}
+
+std::vector<FastResult> solve_fast_batch(const std::vector<DoubleQuery>& queries, unsigned threads) {
+    std::vector<FastResult> out;
+    solve_fast_batch_into(queries, out, threads);
     return out;
 }
 

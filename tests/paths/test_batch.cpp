@@ -175,3 +175,108 @@ BOOST_AUTO_TEST_CASE(to_double_query_keeps_every_value_or_declines) {
         BOOST_TEST(std::string(non_double_field(q)) == input_field_names[i]);
     }
 }
+
+// solve_batch_into / solve_fast_batch_into (docs/paths.md, "Batches"): a vector
+// reused from earlier batches whose slots hold other answers (reflecting with
+// enclosures, algebraic descriptions, exact points, error records) gives, slot
+// for slot, every field of a fresh solve_batch; it grows and shrinks to the
+// batch; an options error leaves it unchanged.
+namespace {
+
+bool identical(const Result& a, const Result& b) {
+    if (!same_answer(a, b) || a.n_exact != b.n_exact || a.has_algebraic != b.has_algebraic || a.error != b.error)
+        return false;
+    for (int k = 0; k < 3; ++k)
+        if (!(a.enclosure[k].lo == b.enclosure[k].lo) || !(a.enclosure[k].hi == b.enclosure[k].hi)) return false;
+    const AlgebraicDescription &x = a.algebraic, &y = b.algebraic;
+    return x.kind == y.kind && x.factor == y.factor && x.lo == y.lo && x.hi == y.hi && x.x_expression == y.x_expression;
+}
+
+// Queries unlike sample()'s: S and L on one ray from C, so N = (3/5, 4/5, 0) exactly (an
+// exact point), shadowed, invalid, and a non-binary64 record (an error on the fast path).
+std::vector<Query> other_batch() {
+    std::vector<Query> qs;
+    for (int i = 0; i < 40; ++i) {
+        DoubleQuery d;
+        d.s = {3.0, 4.0, 0.0};
+        d.l = {6.0, 8.0, 0.0};
+        if (i % 4 == 1) d.l = {-3.0, -4.0, 0.0};  // S and L on opposite sides: shadowed
+        if (i % 4 == 2) d.s = {0.3, 0.4, 0.0};    // S inside the sphere: invalid
+        if (i % 4 == 3) d.l = {0.0, 5.0 + i, 1.0};
+        qs.push_back(to_query(d));
+    }
+    qs[7].s[0] = non_double_tenth();
+    return qs;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(batch_into_a_reused_vector_equals_a_fresh_batch) {
+    const auto qs = sample(700);
+    const auto dirt = other_batch();
+    SolveOptions alg;
+    alg.want_algebraic = true;  // algebraic descriptions in the dirty slots
+    std::size_t compared = 0;
+    for (Path p : {Path::certified, Path::exact, Path::fast})
+        for (unsigned t : {1u, 2u, 8u}) {
+            const std::size_t m = p == Path::exact ? 60 : qs.size();
+            const std::vector<Query> batch(qs.begin(), qs.begin() + static_cast<std::ptrdiff_t>(m));
+            const auto fresh = solve_batch(batch, p, SolveOptions{}, t);
+            // Dirty slots: a bigger vector (shrinks) and a smaller one (grows).
+            for (std::size_t start : {m + 25, std::size_t(10)}) {
+                std::vector<Result> out;
+                std::vector<Query> first;
+                while (first.size() < start) first.insert(first.end(), dirt.begin(), dirt.end());
+                first.resize(start);
+                solve_batch_into(first, out, Path::certified, alg, t);
+                BOOST_REQUIRE_EQUAL(out.size(), start);
+                const auto errs = solve_batch(first, Path::fast, SolveOptions{}, t);  // record 7: an error
+                for (std::size_t i = 7; i < start; i += 40) out[i] = errs[i];
+                BOOST_REQUIRE(start <= 7 || !out[7].error.empty());
+                BOOST_REQUIRE(out[0].has_algebraic && out[0].n_exact);
+                solve_batch_into(batch, out, p, SolveOptions{}, t);
+                BOOST_REQUIRE_EQUAL(out.size(), m);
+                std::size_t diff = 0;
+                for (std::size_t i = 0; i < m; ++i) diff += !identical(out[i], fresh[i]);
+                BOOST_TEST(diff == 0u, diff << " slots differ, path " << static_cast<int>(p) << ", " << t
+                                            << " threads, first batch of " << start);
+                compared += m;
+            }
+        }
+    BOOST_TEST(compared > 8000u);
+    // The exception before any work: `out` keeps what it had.
+    std::vector<Result> out;
+    solve_batch_into(dirt, out, Path::certified);
+    const std::vector<Result> before = out;
+    SolveOptions bad;
+    bad.bits = 0;
+    BOOST_CHECK_THROW(solve_batch_into(qs, out, Path::certified, bad, 2), std::invalid_argument);
+    BOOST_REQUIRE_EQUAL(out.size(), before.size());
+    for (std::size_t i = 0; i < out.size(); ++i) BOOST_TEST(identical(out[i], before[i]));
+}
+
+BOOST_AUTO_TEST_CASE(fast_batch_into_a_reused_vector_is_bit_identical) {
+    std::vector<DoubleQuery> dq, other;
+    for (const Query& q : sample(1000)) dq.push_back(*to_double_query(q));
+    for (const Query& q : other_batch())
+        if (auto d = to_double_query(q)) other.push_back(*d);
+    const auto fresh = solve_fast_batch(dq, 1);
+    for (unsigned t : {1u, 2u, 8u}) {
+        std::vector<FastResult> out;
+        solve_fast_batch_into(other, out, t);  // smaller: grows
+        solve_fast_batch_into(dq, out, t);
+        BOOST_REQUIRE_EQUAL(out.size(), dq.size());
+        std::size_t diff = 0;
+        for (std::size_t i = 0; i < dq.size(); ++i) {
+            diff += out[i].classification.status != fresh[i].classification.status ||
+                    out[i].classification.flags.bits != fresh[i].classification.flags.bits ||
+                    std::memcmp(out[i].n.data(), fresh[i].n.data(), sizeof(double) * 3) != 0;
+        }
+        BOOST_TEST(diff == 0u, t << " threads");
+        solve_fast_batch_into(other, out, t);  // smaller again: shrinks
+        BOOST_REQUIRE_EQUAL(out.size(), other.size());
+        const auto fresh_other = solve_fast_batch(other, 1);
+        for (std::size_t i = 0; i < other.size(); ++i)
+            BOOST_TEST(std::memcmp(out[i].n.data(), fresh_other[i].n.data(), sizeof(double) * 3) == 0);
+    }
+}

@@ -126,17 +126,26 @@ ALHAZEN_INLINE bool closed_form_n(const DoubleQuery& q, const ExactDiffs& e, dou
 /// nothing proved: products stay normal, so the expansions are exact).
 bool grazing_coordinate_is_zero(const DoubleQuery& q, int i) noexcept;
 
+/// Returns true when coordinate i of the pole solution N = C + x s + y0 l is
+/// exactly 0, decided in exact integer arithmetic for small dyadic inputs
+/// (degenerate_int.hpp; false otherwise, nothing proved): N_i is rational
+/// when s_i = 0 or D is a rational square, and only then can it be 0.
+bool pole_coordinate_is_zero(const DoubleQuery& q, int i) noexcept;
+
 /// Sets n to the correctly rounded N from the enclosures (exact coordinates
-/// as they are); false when a rounding test declines.  A grazing coordinate
-/// whose enclosure contains 0 is tested for being exactly 0 (then +0, as
-/// RN(0)); T is rational, so that case is common on integer geometry.
+/// as they are); false when a rounding test declines.  A grazing or pole
+/// coordinate whose enclosure contains 0 is tested for being exactly 0 (then
+/// +0, as RN(0)); T is rational, and so is the pole's N_i when s_i = 0, so
+/// that case is common on integer geometry.
 inline bool round_closed(const DoubleQuery& q, ClosedKind kind, const ClosedN& c, std::array<double, 3>& n) noexcept {
     for (int i = 0; i < 3; ++i) {
         if (c.exact[i]) {
             n[i] = c.n[i].m.h;
         } else if (!di_round_nearest(c.n[i], n[i])) {
             const bool may_be_zero = std::fabs(c.n[i].m.h) <= c.n[i].r;
-            if (!(kind == ClosedKind::grazing && may_be_zero && grazing_coordinate_is_zero(q, i))) return false;
+            if (!(may_be_zero && ((kind == ClosedKind::grazing && grazing_coordinate_is_zero(q, i)) ||
+                                  (kind == ClosedKind::pole && pole_coordinate_is_zero(q, i)))))
+                return false;
             n[i] = 0.0;
         }
     }
@@ -144,12 +153,16 @@ inline bool round_closed(const DoubleQuery& q, ClosedKind kind, const ClosedN& c
 }
 
 /// The certified path's facts about a closed form's coordinates: rational[i]
-/// (the exact path reports it as a point, with the text text[i] when
-/// want_text) or proved irrational; false when neither could be decided
-/// (the caller falls back).  Uses GMP for the rational texts only.
+/// (the exact path reports it as a point, with the endpoint text[i] when
+/// want_text: the exact path's rational text) or proved irrational; false
+/// when neither could be decided (the caller falls back).  Small dyadic
+/// inputs (degenerate_int.hpp) are decided in exact integer arithmetic
+/// (a rational square root tested exactly, the rational texts written from
+/// 128-bit fractions); others, or an intermediate beyond 126 bits, use the
+/// modular proof and GMP as before.
 struct ClosedFacts {
     std::array<bool, 3> rational{};
-    std::array<std::string, 3> text;
+    std::array<Endpoint, 3> text;
 };
 bool closed_facts(const DoubleQuery& q, ClosedKind kind, const ClosedN& c, bool want_text, ClosedFacts& out);
 

@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "paths/degenerate_int.hpp"
 #include "paths/expansion.hpp"
 
 namespace alhazen::paths {
@@ -28,10 +29,88 @@ int sgn(const Expansion<Cap>& e, bool& ok) noexcept {
     return sign_value(s.get_certain());
 }
 
+int sgn128(i128 v) noexcept { return (v > 0) - (v < 0); }
+
+// The same decision in exact integer arithmetic for small dyadic inputs
+// (degenerate_int.hpp: q = V 2^e, |V| < 2^26, so differences < 2^27, degree 2
+// < 2^56 and degree 4 < 2^114: every quantity below is exact in int64 /
+// int128, and its sign is the sign of the quantity in real units, the unit
+// 2^(k e) being positive).  Line by line the expansions' decision below.
+Uncertain<FpClassification> classify_int(const DoubleQuery& q, const IntQuery& v) noexcept {
+    using U = Uncertain<FpClassification>;
+    i128 s[3], l[3], d[3];
+    bool all_zero = v.r == 0;
+    for (int i = 0; i < 3; ++i) {
+        s[i] = v.s[i] - v.c[i];
+        l[i] = v.l[i] - v.c[i];
+        d[i] = v.s[i] - v.l[i];
+        all_zero = all_zero && s[i] == 0 && l[i] == 0 && d[i] == 0;
+    }
+    if (all_zero) return U::undecided();  // as the expansions: no scale
+    auto dot = [](const i128* a, const i128* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+    const i128 A = dot(s, s), B = dot(s, l), K = dot(l, l), R2 = static_cast<i128>(v.r) * v.r;
+    const int sR = sgn128(v.r), s_amr = sgn128(A - R2), s_kmr = sgn128(K - R2), sB = sgn128(B);
+    i128 cross[3];
+    bool cross0 = true;
+    for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3, kk = (i + 2) % 3;
+        cross[i] = s[j] * l[kk] - s[kk] * l[j];
+        cross0 = cross0 && cross[i] == 0;
+    }
+    FpClassification out;
+    Flags& f = out.cls.flags;
+    const bool bad = sR <= 0, lno = s_kmr <= 0, rin = s_amr < 0;
+    if (lno) f.set(Flag::light_not_outside);
+    if (rin) f.set(Flag::receiver_inside);
+    if (bad) f.set(Flag::bad_radius);
+    if (s_amr == 0) f.set(Flag::receiver_on_sphere);
+    if (q.s[0] == q.l[0] && q.s[1] == q.l[1] && q.s[2] == q.l[2]) f.set(Flag::receiver_at_light);
+    const bool par = cross0 && sB > 0;
+    if (par) f.set(Flag::parallel);
+    if (cross0 && sB < 0) f.set(Flag::antiparallel);
+    if (bad || lno || rin) {
+        out.cls.status = Status::invalid;
+        return U::certain(out);
+    }
+    const int G = sgn128(cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2] - R2 * dot(d, d));
+    const int s_amb = sgn128(A - B), s_kmb = sgn128(K - B);
+    out.tangent_line = G == 0;
+    if (s_amb > 0 && s_kmb > 0 && G < 0) {
+        out.cls.status = Status::shadowed;
+        return U::certain(out);
+    }
+    out.cls.status = Status::reflects;
+    const bool grazing = s_amb >= 0 && s_kmb > 0 && G == 0;
+    if (grazing) f.set(Flag::grazing);
+    if (par) {
+        out.kind = FpKind::parallel;
+        return U::certain(out);
+    }
+    if (s_amr == 0) {
+        if (s_amb == 0) f.set(Flag::multiple_root);
+        out.kind = FpKind::on_sphere;
+        return U::certain(out);
+    }
+    bool pole = false;
+    if (sB < 0 && B * (2 * B - R2) - K * R2 == 0) {  // P = 0
+        if (grazing) return U::undecided();          // grazing at the pole: left to GMP
+        pole = R2 * (A - 3 * B) + 2 * A * B <= 0;    // m <= 0
+    }
+    if (pole) {
+        f.set(Flag::pole);
+        f.set(Flag::multiple_root);
+        out.kind = FpKind::pole;
+    } else {
+        out.kind = grazing ? FpKind::grazing : FpKind::simple;
+    }
+    return U::certain(out);
+}
+
 }  // namespace
 
 Uncertain<FpClassification> classify_expansions(const DoubleQuery& q) noexcept {
     using U = Uncertain<FpClassification>;
+    if (IntQuery v; int_query(q, v)) return classify_int(q, v);
     // Exact differences as pairs, then one power-of-two scaling.
     double sh[3], sl[3], lh[3], ll[3], dh[3], dl[3];
     double m = std::fabs(q.radius);

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "core/modular.hpp"
+#include "paths/degenerate_int.hpp"
 #include "paths/exact_classify.hpp"
 
 namespace alhazen::paths {
@@ -213,12 +214,71 @@ bool quartic_has_no_rational_root(const DoubleQuery& q) noexcept {
 
 namespace alhazen::paths {
 
+namespace {
+
+// The homogeneous coefficients c[0..4] of R^6 r modulo the prime p from the
+// integers V of q = V 2^e (degenerate_int.hpp): every coefficient is
+// homogeneous of degree 6 in the inputs, so r's roots modulo p are those of
+// the same polynomial in the V (2^-6e is a unit modulo the odd prime p).
+Inv4 quartic_mod_int(const IntQuery& q, u64 p, u64 c[5]) {
+    auto res = [p](std::int64_t x) {
+        const std::int64_t m = x % static_cast<std::int64_t>(p);
+        return static_cast<u64>(m < 0 ? m + static_cast<std::int64_t>(p) : m);
+    };
+    u64 s[3], l[3];
+    for (int i = 0; i < 3; ++i) {
+        s[i] = res(q.s[i] - q.c[i]);
+        l[i] = res(q.l[i] - q.c[i]);
+    }
+    const u64 r = res(q.r);
+    Inv4 v;
+    v.A = (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]) % p;  // p < 2^8: no overflow
+    v.B = (s[0] * l[0] + s[1] * l[1] + s[2] * l[2]) % p;
+    v.K = (l[0] * l[0] + l[1] * l[1] + l[2] * l[2]) % p;
+    v.R2 = r * r % p;
+    const u64 R4 = v.R2 * v.R2 % p, AK = v.A * v.K % p, D = (AK + p - v.B * v.B % p) % p;
+    c[4] = 4 * (v.K * D % p) % p;
+    c[3] = (p - 4 * (v.R2 * D % p) % p) % p;
+    c[2] = (R4 * ((v.A + 2 * v.B + v.K) % p) % p + p - 4 * (v.R2 * AK % p) % p) % p;
+    c[1] = 2 * (R4 * ((v.A + p - v.B) % p) % p) % p;
+    c[0] = R4 * ((v.A + p - v.R2) % p) % p;
+    return v;
+}
+
+// G = 0 exactly (the line LS tangent to the sphere), from the integers of q:
+// G R^4 = |s x l|^2 - R^2 |d|^2 with |s|, |l|, |d| < 2^27 (cross components
+// < 2^55, the squares < 2^112: exact in 128 bits).
+bool tangent_line_int(const IntQuery& q) noexcept {
+    std::int64_t s[3], l[3], d[3];
+    for (int i = 0; i < 3; ++i) {
+        s[i] = q.s[i] - q.c[i];
+        l[i] = q.l[i] - q.c[i];
+        d[i] = q.s[i] - q.l[i];
+    }
+    i128 g = 0;
+    for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3, k = (i + 2) % 3;
+        const i128 x = static_cast<i128>(s[j] * l[k] - s[k] * l[j]);
+        g += x * x;
+    }
+    const i128 dd = static_cast<i128>(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    return g - static_cast<i128>(q.r * q.r) * dd == 0;
+}
+
+}  // namespace
+
 bool tangent_line_root_irrational(const DoubleQuery& q) noexcept {
-    const Uncertain<FpClassification> cls = classify_expansions(q);
-    if (!cls.is_certain() || !cls.get_certain().tangent_line) return false;
+    IntQuery iq;
+    const bool small = int_query(q, iq);
+    if (small) {
+        if (!tangent_line_int(iq)) return false;
+    } else {
+        const Uncertain<FpClassification> cls = classify_expansions(q);
+        if (!cls.is_certain() || !cls.get_certain().tangent_line) return false;
+    }
     for (unsigned p : core::small_primes) {
         u64 c[5];
-        const Inv4 v = quartic_mod(q, p, c);
+        const Inv4 v = small ? quartic_mod_int(iq, p, c) : quartic_mod(q, p, c);
         const u64 dd = (v.A + v.K + 2 * (p - v.B)) % p;  // |S - L|^2 = A - 2B + K
         if (dd == 0) continue;
         const u64 yt = (v.A + p - v.B) % p * powmod(dd, p - 2, p) % p;  // y_T = (A - B)/(A - 2B + K)

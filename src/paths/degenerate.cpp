@@ -215,8 +215,9 @@ bool nonsquare_proved(const DoubleQuery& q, int which) noexcept {
     return false;
 }
 
-bool closed_facts(const DoubleQuery& q, ClosedKind kind, const ClosedN& c, bool want_text, ClosedFacts& out) {
-    if (closed_facts_int(q, kind, c, want_text, out)) return true;
+bool closed_facts(const DoubleQuery& q, ClosedKind kind, const ClosedN& c, bool want_text, ClosedFacts& out,
+                  bool use_integers) {
+    if (use_integers && closed_facts_int(q, kind, c, want_text, out)) return true;
     out = ClosedFacts{};
     auto point = [&](int i, const mpq_class& v) {
         out.rational[i] = true;

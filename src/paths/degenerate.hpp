@@ -164,7 +164,9 @@ struct ClosedFacts {
     std::array<bool, 3> rational{};
     std::array<Endpoint, 3> text;
 };
-bool closed_facts(const DoubleQuery& q, ClosedKind kind, const ClosedN& c, bool want_text, ClosedFacts& out);
+/// (use_integers false: the modular proof and GMP only, for the tests.)
+bool closed_facts(const DoubleQuery& q, ClosedKind kind, const ClosedN& c, bool want_text, ClosedFacts& out,
+                  bool use_integers = true);
 
 /// Returns true only when the dyadic rational value `which` of q (0: K =
 /// |L-C|^2; 1: w B with w = R^2 (A+B) + 2AB) is certainly not a rational

@@ -108,9 +108,9 @@ Uncertain<FpClassification> classify_int(const DoubleQuery& q, const IntQuery& v
 
 }  // namespace
 
-Uncertain<FpClassification> classify_expansions(const DoubleQuery& q) noexcept {
+Uncertain<FpClassification> classify_expansions(const DoubleQuery& q, bool use_integers) noexcept {
     using U = Uncertain<FpClassification>;
-    if (IntQuery v; int_query(q, v)) return classify_int(q, v);
+    if (IntQuery v; use_integers && int_query(q, v)) return classify_int(q, v);
     // Exact differences as pairs, then one power-of-two scaling.
     double sh[3], sl[3], lh[3], ll[3], dh[3], dl[3];
     double m = std::fabs(q.radius);

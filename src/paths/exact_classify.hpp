@@ -52,8 +52,11 @@ struct FpClassification {
 
 /// Returns the exact classification of q (equal to classify(to_query(q)))
 /// with the solution's kind, decided by floating-point expansions alone;
-/// undecided in the cases named in the header.  Never allocates; needs about
-/// 150 KB of stack (fixed-capacity expansions).
-Uncertain<FpClassification> classify_expansions(const DoubleQuery& q) noexcept;
+/// undecided in the cases named in the header.  Small dyadic inputs
+/// (degenerate_int.hpp: the ten inputs V 2^e with |V| < 2^26) are decided by
+/// the same rules in exact 128-bit integer arithmetic when use_integers (the
+/// default; false: the expansions, for the tests).  Never allocates; needs
+/// about 150 KB of stack (fixed-capacity expansions).
+Uncertain<FpClassification> classify_expansions(const DoubleQuery& q, bool use_integers = true) noexcept;
 
 }  // namespace alhazen::paths

@@ -245,37 +245,14 @@ Inv4 quartic_mod_int(const IntQuery& q, u64 p, u64 c[5]) {
     return v;
 }
 
-// G = 0 exactly (the line LS tangent to the sphere), from the integers of q:
-// G R^4 = |s x l|^2 - R^2 |d|^2 with |s|, |l|, |d| < 2^27 (cross components
-// < 2^55, the squares < 2^112: exact in 128 bits).
-bool tangent_line_int(const IntQuery& q) noexcept {
-    std::int64_t s[3], l[3], d[3];
-    for (int i = 0; i < 3; ++i) {
-        s[i] = q.s[i] - q.c[i];
-        l[i] = q.l[i] - q.c[i];
-        d[i] = q.s[i] - q.l[i];
-    }
-    i128 g = 0;
-    for (int i = 0; i < 3; ++i) {
-        const int j = (i + 1) % 3, k = (i + 2) % 3;
-        const i128 x = static_cast<i128>(s[j] * l[k] - s[k] * l[j]);
-        g += x * x;
-    }
-    const i128 dd = static_cast<i128>(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    return g - static_cast<i128>(q.r * q.r) * dd == 0;
-}
-
 }  // namespace
 
-bool tangent_line_root_irrational(const DoubleQuery& q) noexcept {
+bool tangent_line_root_irrational(const DoubleQuery& q, bool use_integers) noexcept {
     IntQuery iq;
-    const bool small = int_query(q, iq);
-    if (small) {
-        if (!tangent_line_int(iq)) return false;
-    } else {
-        const Uncertain<FpClassification> cls = classify_expansions(q);
-        if (!cls.is_certain() || !cls.get_certain().tangent_line) return false;
-    }
+    const bool small = use_integers && int_query(q, iq);
+    // G = 0 (classify_expansions: in integers for small inputs, a few hundred instructions).
+    const Uncertain<FpClassification> cls = classify_expansions(q, use_integers);
+    if (!cls.is_certain() || !cls.get_certain().tangent_line) return false;
     for (unsigned p : core::small_primes) {
         u64 c[5];
         const Inv4 v = small ? quartic_mod_int(iq, p, c) : quartic_mod(q, p, c);

@@ -20,7 +20,10 @@ bool quartic_has_no_rational_root(const DoubleQuery& q) noexcept;
 /// unit, would be p-integral and reduce to a root of g mod p) leaves g without a root modulo p.
 /// With the certificate's N.S - 1 > 0 and den != 0 on the solution's box (T has N.S - 1 = 0,
 /// and den != 0 fixes x from y), y* != y_T: y* is irrational.
+/// Small dyadic inputs (degenerate_int.hpp, q = V 2^e) take the residues of the integers V
+/// (every coefficient of R^6 r is homogeneous of degree 6, so the roots modulo p are the same)
+/// when use_integers (the default; false: of the inputs, for the tests).
 /// (Out of line: the expansions' ~150 KB frame stays out of the certified kernel's.)
-bool tangent_line_root_irrational(const DoubleQuery& q) noexcept;
+bool tangent_line_root_irrational(const DoubleQuery& q, bool use_integers = true) noexcept;
 
 }  // namespace alhazen::paths

@@ -11,7 +11,12 @@
 //  - the closed forms (src/paths/degenerate.hpp): fast's N is bit for bit the exact path's
 //    (correctly rounded) on the degenerate families and grid inputs, for the FMA and the
 //    portable instantiations;
-//  - nonsquare_proved never "proves" a square is not one.
+//  - nonsquare_proved never "proves" a square is not one;
+//  - the exact integer arithmetic of small dyadic inputs (src/paths/degenerate_int.hpp): the
+//    classification equals the expansions' and GMP's, the closed-form facts (rational or not,
+//    the rational texts) equal the modular + GMP computation and the exact solution, the pole's
+//    exactly-zero coordinates are those of the exact path, and the tangent-line irrationality
+//    proof gives the same verdict from the integers' residues as from the inputs'.
 #define BOOST_TEST_MODULE paths_exact_classify
 #include <boost/test/unit_test.hpp>
 
@@ -23,12 +28,17 @@
 #include <random>
 
 #include "alhazen/alhazen.hpp"
+#include "core/exact_solver.hpp"
 #include "datasets/families.hpp"
 #include "paths/degenerate.hpp"
+#include "paths/degenerate_int.hpp"
+#include "paths/filters.hpp"
+#include "paths/irrationality.hpp"
 #include "paths/exact_classify.hpp"
 #include "paths/expansion.hpp"
 #include "paths/interval.hpp"
 #include "paths/paths_internal.hpp"
+#include "support/exact_input.hpp"
 #include "support/random.hpp"
 
 using namespace alhazen;
@@ -151,10 +161,17 @@ BOOST_AUTO_TEST_CASE(expansion_classification_equals_gmp) {
         for (long i = 0; i < per_family; ++i) {
             const DoubleQuery q = datasets::make_case(f, seed, static_cast<std::uint64_t>(i));
             const Uncertain<FpClassification> e = classify_expansions(q);
-            if (!e.is_certain()) continue;
-            ++decided;
+            const Uncertain<FpClassification> x = classify_expansions(q, false);  // the expansions alone
             BOOST_TEST_CONTEXT(datasets::family_name(f) << " #" << i) {
-                BOOST_TEST(same_cls(e.get_certain().cls, classify(to_query(q))));
+                const Classification ex = classify(to_query(q));
+                if (x.is_certain()) BOOST_TEST(same_cls(x.get_certain().cls, ex));
+                if (x.is_certain() && e.is_certain()) {
+                    BOOST_TEST(x.get_certain().tangent_line == e.get_certain().tangent_line);
+                    BOOST_TEST(int(x.get_certain().kind) == int(e.get_certain().kind));
+                }
+                if (!e.is_certain()) continue;
+                ++decided;
+                BOOST_TEST(same_cls(e.get_certain().cls, ex));
             }
         }
         std::printf("  %-22s expansions decided %ld / %ld\n", datasets::family_name(f), decided, per_family);
@@ -167,9 +184,20 @@ BOOST_AUTO_TEST_CASE(expansion_classification_equals_gmp) {
     for (long i = 0; i < n; ++i) {
         const DoubleQuery q = grid_query(g);
         const Uncertain<FpClassification> e = classify_expansions(q);
+        const Uncertain<FpClassification> x = classify_expansions(q, false);  // the expansions alone
+        const Classification ex = classify(to_query(q));
+        BOOST_TEST_CONTEXT("grid #" << i) {
+            // Grid inputs are small dyadics: e is decided in integers; both must equal GMP and
+            // each other (the solution's kind and G = 0 included).
+            if (x.is_certain()) BOOST_TEST(same_cls(x.get_certain().cls, ex));
+            BOOST_TEST(e.is_certain() == x.is_certain());
+            if (x.is_certain() && e.is_certain()) {
+                BOOST_TEST(x.get_certain().tangent_line == e.get_certain().tangent_line);
+                BOOST_TEST(int(x.get_certain().kind) == int(e.get_certain().kind));
+            }
+        }
         if (!e.is_certain()) continue;
         ++decided;
-        const Classification ex = classify(to_query(q));
         if (!ex.flags.empty()) ++flagged;
         BOOST_TEST_CONTEXT("grid #" << i) { BOOST_TEST(same_cls(e.get_certain().cls, ex)); }
     }
@@ -333,4 +361,130 @@ BOOST_AUTO_TEST_CASE(certified_fallbacks_are_counted_per_reason) {
     BOOST_TEST(s2.solve_fallbacks == 1u);
     BOOST_TEST(s2.fallbacks(FallbackReason::options) == 1u);
     BOOST_TEST(std::string(to_string(FallbackReason::irrationality)) == "irrationality");
+}
+
+namespace {
+
+// Checks closed_facts in integers against the modular + GMP computation and the exact solution
+// for one reflecting closed-form query; counts the cases decided in integers.
+void check_integer_facts(const DoubleQuery& q, const std::string& ctx, long& checked, long& in_integers,
+                         long& rational_coordinates) {
+    FilterValues fv;
+    const Classification cls = classify_filtered(q, fv, [&q] { return classify(to_query(q)); });
+    ClosedKind ck;
+    if (cls.status != Status::reflects || !fv.ok || !closed_kind_of(cls.flags, ck)) return;
+    ClosedN cn;
+    if (!closed_form_n<false>(q, exact_diffs(q, 1.0 / fv.up), fv.up, ck, cn)) return;
+    ClosedFacts a, b;
+    const bool da = closed_facts(q, ck, cn, true, a), db = closed_facts(q, ck, cn, true, b, false);
+    IntQuery iq;
+    const bool small = int_query(q, iq);
+    ++checked;
+    BOOST_TEST_CONTEXT(ctx) {
+        if (db) {
+            BOOST_TEST(da);  // the integers never decline what GMP decides
+            for (int i = 0; i < 3; ++i) {
+                BOOST_TEST(a.rational[i] == b.rational[i]);
+                if (a.rational[i] && b.rational[i]) BOOST_TEST(a.text[i].text() == b.text[i].text());
+            }
+        }
+        if (!da) return;
+        if (small) ++in_integers;
+        // Every rational coordinate's text is the exact coordinate; the others are irrational:
+        // not equal to the rational midpoint of their enclosure (an irrational value never is).
+        core::ExactSolution sol = core::exact_solution(to_query(q));
+        for (int i = 0; i < 3; ++i) {
+            if (a.rational[i]) {
+                ++rational_coordinates;
+                const auto t = alhazen_test::parse_exact_text(a.text[i].text());
+                BOOST_TEST_REQUIRE(t.has_value());
+                BOOST_TEST(core::coordinate_sign(sol, i, *t) == 0, "rational coordinate " << i << " " << a.text[i].text());
+            } else {
+                const mpq_class mid = mpq_class(cn.n[i].m.h) + mpq_class(cn.n[i].m.l);
+                BOOST_TEST(core::coordinate_sign(sol, i, mid) != 0);
+            }
+        }
+    }
+}
+
+// A pole query from the dataset's construction, rescaled by 2^k (k > 0 leaves the integers
+// V unchanged, the unit 2^e moves): the facts do not depend on the unit.
+DoubleQuery scaled(DoubleQuery q, int k) {
+    for (int i = 0; i < 3; ++i) {
+        q.s[i] = std::ldexp(q.s[i], k);
+        q.l[i] = std::ldexp(q.l[i], k);
+        q.center[i] = std::ldexp(q.center[i], k);
+    }
+    q.radius = std::ldexp(q.radius, k);
+    return q;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(integer_closed_facts_equal_gmp_and_the_exact_solution) {
+    const std::uint64_t seed = alhazen_test::test_seed("integer_closed_facts_equal_gmp_and_the_exact_solution", 0x1a7);
+    long checked = 0, in_integers = 0, rational = 0;
+    using F = datasets::Family;
+    for (F f : {F::parallel, F::shadow_boundary, F::pole, F::repeated_root, F::on_sphere})
+        for (long i = 0; i < alhazen_test::iterations(200); ++i) {
+            const DoubleQuery q = datasets::make_case(f, seed, static_cast<std::uint64_t>(i));
+            const std::string ctx = std::string(datasets::family_name(f)) + " #" + std::to_string(i);
+            check_integer_facts(q, ctx, checked, in_integers, rational);
+            if (f == F::pole && i % 10 == 0) check_integer_facts(scaled(q, i % 20 == 0 ? -40 : 37), ctx + " scaled", checked, in_integers, rational);
+        }
+    std::mt19937_64 g(seed);
+    for (long i = 0; i < alhazen_test::iterations(3000); ++i)
+        check_integer_facts(grid_query(g), "grid #" + std::to_string(i), checked, in_integers, rational);
+    std::printf("closed-form facts checked: %ld, decided in integers %ld, rational coordinates %ld\n", checked,
+                in_integers, rational);
+    BOOST_TEST(checked > alhazen_test::iterations(600));
+    BOOST_TEST(in_integers * 10 > checked * 9);  // the dataset and grid inputs are small dyadics
+    BOOST_TEST(rational * 2 > checked);  // grazing points, rational parallel and pole solutions
+}
+
+BOOST_AUTO_TEST_CASE(pole_zero_coordinates_are_the_exact_paths) {
+    const std::uint64_t seed = alhazen_test::test_seed("pole_zero_coordinates_are_the_exact_paths", 0x90e);
+    SolveOptions noenc;
+    noenc.want_enclosure = false;
+    long zeros = 0, poles = 0;
+    for (long i = 0; i < alhazen_test::iterations(1500); ++i) {
+        const DoubleQuery q = datasets::make_case(datasets::Family::pole, seed, static_cast<std::uint64_t>(i));
+        const Result ex = solve_exact(to_query(q), noenc);
+        if (ex.classification.status != Status::reflects || !ex.classification.flags.has(Flag::pole)) continue;
+        ++poles;
+        BOOST_TEST_CONTEXT("pole #" << i) {
+            for (int k = 0; k < 3; ++k) {
+                // N_k = 0 decided by the exact sign; then the exact path's N_k is +0 (RN(0)).
+                const bool zero = core::exact_coordinate_sign(to_query(q), k, mpq_class(0)) == 0;
+                BOOST_TEST(pole_coordinate_is_zero(q, k) == zero);
+                if (zero) {
+                    ++zeros;
+                    BOOST_TEST(ex.n[k] == 0.0);
+                    BOOST_TEST(!std::signbit(ex.n[k]));
+                }
+            }
+        }
+        const Result c = solve_certified(to_query(q));
+        BOOST_TEST(std::memcmp(c.n.data(), ex.n.data(), sizeof(double) * 3) == 0);
+    }
+    std::printf("pole cases %ld, coordinates exactly 0: %ld\n", poles, zeros);
+    BOOST_TEST(poles > alhazen_test::iterations(1000));
+    BOOST_TEST(zeros > 0);
+}
+
+BOOST_AUTO_TEST_CASE(tangent_line_proof_from_integer_residues) {
+    const std::uint64_t seed = alhazen_test::test_seed("tangent_line_proof_from_integer_residues", 0x7a9);
+    long tangent = 0, proved = 0;
+    for (long i = 0; i < alhazen_test::iterations(600); ++i) {
+        const DoubleQuery q = datasets::make_case(datasets::Family::shadow_boundary, seed, static_cast<std::uint64_t>(i));
+        const Classification cls = classify(to_query(q));
+        if (cls.status != Status::reflects || !cls.flags.empty()) continue;  // the tangent-line half
+        ++tangent;
+        const bool a = tangent_line_root_irrational(q), b = tangent_line_root_irrational(q, false);
+        BOOST_TEST(a == b, "shadow_boundary #" << i);
+        proved += a;
+    }
+    std::printf("tangent-line cases %ld, proved irrational %ld\n", tangent, proved);
+    BOOST_TEST(tangent > alhazen_test::iterations(200));
+    BOOST_TEST(proved * 100 >= tangent * 99);
 }

@@ -197,19 +197,9 @@ bool angle_half(Ival& r, const Ival& y, const Ival& x, const Deg& deg) {
 
 // The angle of (x, y) in degrees in (-180, 180], or past 180 across the antimeridian (header).
 bool angle_full(Ival& r, const Ival& y, const Ival& x, const Deg& deg) {
+    if (angle_half(r, y, x, deg)) return true;  // x > 0, y > 0 or y < 0 on the box: as there
     Ival t(r.prec()), n(r.prec()), m(r.prec());
-    if (positive(x)) {
-        atan2_right(t, y, x);
-        deg(r, t, 0);
-    } else if (positive(y)) {  // atan2(-x, y) + 90
-        iv_neg(n, x);
-        atan2_right(t, n, y);
-        deg(r, t, 90);
-    } else if (mpfr_sgn(y.hi) < 0) {  // atan2(x, -y) - 90
-        iv_neg(n, y);
-        atan2_right(t, x, n);
-        deg(r, t, -90);
-    } else if (mpfr_sgn(x.hi) < 0) {  // atan2(-y, -x) + 180
+    if (mpfr_sgn(x.hi) < 0) {  // atan2(-y, -x) + 180
         iv_neg(n, y);
         iv_neg(m, x);
         atan2_right(t, n, m);

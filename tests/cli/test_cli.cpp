@@ -24,20 +24,12 @@
 
 #include "alhazen/alhazen.hpp"
 #include "support/random.hpp"
+#include "support/cli.hpp"
 
 namespace {
 
-struct Run {
-    int code = -1;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using Run = alhazen_test::CliRun;
+using alhazen_test::slurp_file;
 
 struct TempDir {
     std::string path;
@@ -57,26 +49,12 @@ struct TempDir {
 
 // Runs `alhazen ARGS` with `input` on standard input.
 Run run(const std::string& args, const std::string& input = "") {
-    TempDir dir;
-    std::string in = dir.file("in", input);
-    std::string cmd = std::string("'") + ALHAZEN_CLI_PATH + "' " + args + " <'" + in + "' >'" + dir.path + "/out' 2>'" +
-                      dir.path + "/err'";
-    int status = std::system(cmd.c_str());
-    Run r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(dir.path + "/out");
-    r.err = slurp(dir.path + "/err");
-    return r;
+    return alhazen_test::run_cli_shell(args, input, "cli_test");
 }
 
-std::vector<std::string> lines(const std::string& text) {
-    std::vector<std::string> out;
-    std::istringstream in(text);
-    for (std::string l; std::getline(in, l);) out.push_back(l);
-    return out;
-}
+constexpr auto& lines = alhazen_test::split_lines;
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+constexpr auto& contains = alhazen_test::has;
 
 // The value of "line" in a JSON Lines record.
 long line_of(const std::string& json) {

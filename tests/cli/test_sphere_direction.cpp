@@ -32,45 +32,20 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "support/cli.hpp"
 
 namespace {
 
-struct Run {
-    int code = -1;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using Run = alhazen_test::CliRun;
+using alhazen_test::slurp_file;
 
 Run run(const std::string& args, const std::string& input = "") {
-    char tmpl[] = "/tmp/alhazen_sphere_dir_XXXXXX";
-    const char* p = mkdtemp(tmpl);
-    BOOST_REQUIRE(p != nullptr);
-    const std::string dir = p;
-    std::ofstream(dir + "/in", std::ios::binary) << input;
-    const std::string cmd = std::string("cd '") + dir + "' && '" + ALHAZEN_CLI_PATH + "' " + args + " <in >out 2>err";
-    const int status = std::system(cmd.c_str());
-    Run r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(dir + "/out");
-    r.err = slurp(dir + "/err");
-    std::system(("rm -rf '" + dir + "'").c_str());
-    return r;
+    return alhazen_test::run_cli_shell(args, input, "sphere_dir");
 }
 
-std::vector<std::string> lines(const std::string& text) {
-    std::vector<std::string> out;
-    std::istringstream in(text);
-    for (std::string l; std::getline(in, l);) out.push_back(l);
-    return out;
-}
+constexpr auto& lines = alhazen_test::split_lines;
 
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using alhazen_test::has;
 
 // The k-th quoted string after `key` in a JSON line ("n":["a","b","c"] -> k = 0, 1, 2).
 std::string quoted(const std::string& line, const std::string& key, int k) {

@@ -31,6 +31,7 @@
 #include "alhazen/alhazen.hpp"
 #include "alhazen/ellipsoid.hpp"
 #include "support/exact_input.hpp"
+#include "support/cli.hpp"
 
 using namespace alhazen;
 
@@ -524,35 +525,14 @@ BOOST_AUTO_TEST_CASE(antimeridian_and_errors) {
 // The command line: --derived-enclosure on the sphere solver and with --ellipsoid, JSON and CSV.
 namespace {
 
-struct Run {
-    int code = -1;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using Run = alhazen_test::CliRun;
+using alhazen_test::slurp_file;
 
 Run run(const std::string& args, const std::string& input = "") {
-    char tmpl[] = "/tmp/alhazen_derived_enc_XXXXXX";
-    const char* p = mkdtemp(tmpl);
-    BOOST_REQUIRE(p != nullptr);
-    const std::string dir = p;
-    std::ofstream(dir + "/in", std::ios::binary) << input;
-    const std::string cmd = std::string("cd '") + dir + "' && '" + ALHAZEN_CLI_PATH + "' " + args + " <in >out 2>err";
-    const int status = std::system(cmd.c_str());
-    Run r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(dir + "/out");
-    r.err = slurp(dir + "/err");
-    std::system(("rm -rf '" + dir + "'").c_str());
-    return r;
+    return alhazen_test::run_cli_shell(args, input, "derived_enc");
 }
 
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using alhazen_test::has;
 
 std::vector<std::string> split(const std::string& s, char sep) {
     std::vector<std::string> out(1);

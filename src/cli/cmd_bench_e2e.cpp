@@ -15,8 +15,9 @@
 //   CPU/kernel       = CPU ns/record / the kernel's ns/query (same path)
 //   2T/1T            = wall(1 thread) / wall(2 threads)
 // The kernel: the first min(records, 100000) records of the same input,
-// parsed in this process, solved by solve_fast_batch (fast) and solve_batch
-// (certified) on one thread; CPU ns/query of this process, median of
+// parsed in this process, solved by solve_fast_batch_into (fast) and
+// solve_batch_into (certified) on one thread into output vectors built before
+// the timing and reused; CPU ns/query of this process, median of
 // max(reps, 3) runs, measured after the children (below).
 // Peak RSS caveat: Linux starts a child's ru_maxrss at the parent's
 // resident size when it forks (kept across exec), so the children are run
@@ -362,9 +363,20 @@ int run_bench_end_to_end(int argc, char** argv) {
     read_sample(input, 100000, qs, dq);
     std::vector<double> kf, kc;
     volatile double sink = 0;
+    // Output vectors built before the timing and reused (solve_*_batch_into): the kernel
+    // figure is the solving, not the first touch of a fresh 416-byte-per-query vector
+    // (docs/paths.md, "Batches"), which the pipeline never pays (its Results are reused).
+    std::vector<FastResult> fout(dq.size());
+    std::vector<Result> cres(qs.size());
     for (std::uint64_t r = 0; r < std::max<std::uint64_t>(reps, 3); ++r) {
-        kf.push_back(cpu_ns_per(dq.size(), [&] { sink = sink + solve_fast_batch(dq, 1).back().n[0]; }));
-        kc.push_back(cpu_ns_per(qs.size(), [&] { sink = sink + solve_batch(qs, Path::certified, {}, 1).back().n[0]; }));
+        kf.push_back(cpu_ns_per(dq.size(), [&] {
+            solve_fast_batch_into(dq, fout, 1);
+            sink = sink + (fout.empty() ? 0.0 : fout.back().n[0]);
+        }));
+        kc.push_back(cpu_ns_per(qs.size(), [&] {
+            solve_batch_into(qs, cres, Path::certified, {}, 1);
+            sink = sink + (cres.empty() ? 0.0 : cres.back().n[0]);
+        }));
     }
     const double kernel_fast = dq.empty() ? 0 : median(kf), kernel_cert = qs.empty() ? 0 : median(kc);
     // Figures.
@@ -397,8 +409,8 @@ int run_bench_end_to_end(int argc, char** argv) {
         emit(format("cores %u; load average before %s, after %s; this process %.1f MB at the first fork "
                     "(a child's peak RSS below it would show as it)\n",
                     parallel::hardware_threads(), load0.c_str(), load1.c_str(), static_cast<double>(parent_rss) / 1024.0));
-        emit(format("kernel (in process, 1 thread, first %zu records, CPU): fast (solve_fast_batch) %.1f ns/query, "
-                    "certified (solve_batch) %.1f ns/query\n\n",
+        emit(format("kernel (in process, 1 thread, first %zu records, CPU, reused output): fast (solve_fast_batch_into) %.1f ns/query, "
+                    "certified (solve_batch_into) %.1f ns/query\n\n",
                     qs.size(), kernel_fast, kernel_cert));
         emit(format("%-10s %-6s %7s %9s %11s %12s %10s %9s %6s\n", "path", "format", "threads", "wall s", "records/s",
                     "CPU ns/rec", "CPU/kernel", "RSS MB", "2T/1T"));

@@ -35,6 +35,7 @@
 #include <cstring>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "alhazen/alhazen.hpp"
 #include "core/exact_number.hpp"
@@ -94,7 +95,8 @@ ALHAZEN_INLINE bool closed_answer(const DoubleQuery& q, const FilterValues& fv, 
     if (!opt.want_enclosure) return true;
     for (int i = 0; i < 3; ++i) {
         if (facts.rational[i]) {
-            res.enclosure[i].lo = res.enclosure[i].hi = facts.text[i];
+            res.enclosure[i].lo = facts.text[i];
+            res.enclosure[i].hi = std::move(facts.text[i]);
         } else if (!(2.0 * cn.n[i].r <= exact_pow2(-(opt.bits + 1))) ||
                    !endpoints(cn.n[i], -(opt.bits + 3), res.enclosure[i].lo, res.enclosure[i].hi)) {
             // Too wide for 2^-bits (large |N|, or bits > 100): the same formula in MPFR.

@@ -147,6 +147,16 @@ bool closed_facts_int(const DoubleQuery& q, ClosedKind kind, const ClosedN& c, b
 }  // namespace
 
 bool grazing_coordinate_is_zero(const DoubleQuery& q, int i) noexcept {
+    if (IntQuery v; int_query(q, v)) {
+        // In integers (degenerate_int.hpp): T_i |d|^2 = L_i |d|^2 - (l.d) d_i, degree 3, < 2^88.
+        std::int64_t l[3], d[3];
+        for (int k = 0; k < 3; ++k) {
+            l[k] = v.l[k] - v.c[k];
+            d[k] = v.s[k] - v.l[k];
+        }
+        const std::int64_t dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], ld = l[0] * d[0] + l[1] * d[1] + l[2] * d[2];
+        return static_cast<i128>(v.l[i]) * dd - static_cast<i128>(ld) * d[i] == 0;
+    }
     using E = Expansion<512>;
     bool in_range = std::fabs(q.l[i]) == 0.0 || (std::fabs(q.l[i]) >= 0x1p-280 && std::fabs(q.l[i]) <= 0x1p300);
     auto pair = [&in_range](double a, double b) {

@@ -472,6 +472,26 @@ BOOST_AUTO_TEST_CASE(pole_zero_coordinates_are_the_exact_paths) {
     BOOST_TEST(zeros > 0);
 }
 
+BOOST_AUTO_TEST_CASE(grazing_zero_coordinates_are_exact) {
+    // grazing_coordinate_is_zero in integers (small inputs) against the exact sign of T_i.
+    const std::uint64_t seed = alhazen_test::test_seed("grazing_zero_coordinates_are_exact", 0x62a);
+    long grazing = 0, zeros = 0;
+    for (long i = 0; i < alhazen_test::iterations(600); ++i) {
+        const DoubleQuery q = datasets::make_case(datasets::Family::shadow_boundary, seed, static_cast<std::uint64_t>(i));
+        const Classification cls = classify(to_query(q));
+        if (cls.status != Status::reflects || !cls.flags.has(Flag::grazing)) continue;
+        ++grazing;
+        for (int k = 0; k < 3; ++k) {
+            const bool zero = core::exact_coordinate_sign(to_query(q), k, mpq_class(0)) == 0;
+            BOOST_TEST(grazing_coordinate_is_zero(q, k) == zero, "shadow_boundary #" << i << " T_" << k);
+            zeros += zero;
+        }
+    }
+    std::printf("grazing cases %ld, coordinates exactly 0: %ld\n", grazing, zeros);
+    BOOST_TEST(grazing > alhazen_test::iterations(200));
+    BOOST_TEST(zeros > 0);
+}
+
 BOOST_AUTO_TEST_CASE(tangent_line_proof_from_integer_residues) {
     const std::uint64_t seed = alhazen_test::test_seed("tangent_line_proof_from_integer_residues", 0x7a9);
     long tangent = 0, proved = 0;

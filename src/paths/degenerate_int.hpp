@@ -164,10 +164,15 @@ inline Q128 q_add(const Q128& a, const Q128& b) noexcept {
 inline char* write_u128(char* p, u128 v) noexcept {
     char t[40];
     int k = 0;
-    do {
+    while (v >> 64 != 0) {  // 128-bit divisions only above 2^64
         t[k++] = static_cast<char>('0' + static_cast<int>(v % 10));
         v /= 10;
-    } while (v != 0);
+    }
+    std::uint64_t w = static_cast<std::uint64_t>(v);
+    do {
+        t[k++] = static_cast<char>('0' + static_cast<int>(w % 10));
+        w /= 10;
+    } while (w != 0);
     while (k > 0) *p++ = t[--k];
     return p;
 }

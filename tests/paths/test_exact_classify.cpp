@@ -472,6 +472,52 @@ BOOST_AUTO_TEST_CASE(pole_zero_coordinates_are_the_exact_paths) {
     BOOST_TEST(zeros > 0);
 }
 
+BOOST_AUTO_TEST_CASE(q128_text_is_gmps_canonical_text) {
+    // Q128 (degenerate_int.hpp) reduction and q_text against mpq_class's canonical text, with
+    // numerators and denominators up to ~2^120 and the power of two 2^e on either side.
+    std::mt19937_64 g(alhazen_test::test_seed("q128_text_is_gmps_canonical_text", 0x9128));
+    std::uniform_int_distribution<int> bits(0, 120), ex(-130, 130);
+    auto big = [&](int b) {
+        const i128 v = static_cast<i128>((static_cast<u128>(g()) << 64 | g()) >> (128 - b - 1));
+        return v == 0 ? i128(1) : v;
+    };
+    auto mpz_of = [](i128 v) {
+        const u128 m = mag(v);
+        mpz_class z = mpz_class(static_cast<unsigned long>(m >> 64));
+        z <<= 64;
+        z += mpz_class(static_cast<unsigned long>(static_cast<std::uint64_t>(m)));
+        return v < 0 ? mpz_class(-z) : z;
+    };
+    long written = 0;
+    for (long it = 0; it < alhazen_test::iterations(4000); ++it) {
+        const i128 n = (g() % 2 ? 1 : -1) * (g() % 8 == 0 ? i128(0) : big(bits(g))), d = big(bits(g));
+        const int e = ex(g);
+        const Q128 v = q_make(n, d);
+        BOOST_TEST_REQUIRE(v.ok);
+        mpq_class want(mpz_of(n), mpz_of(d));
+        want.canonicalize();
+        if (e >= 0) want *= mpq_class(mpz_class(1) << e);
+        else want /= mpq_class(mpz_class(1) << -e);
+        std::string t;
+        if (!q_text(v, e, t)) {  // declines only beyond 126 bits
+            BOOST_TEST((mpz_sizeinbase(want.get_num_mpz_t(), 2) >= 126 || mpz_sizeinbase(want.get_den_mpz_t(), 2) >= 126));
+            continue;
+        }
+        ++written;
+        BOOST_TEST(t == want.get_str(10));
+        const Q128 w = q_add(q_mul(v, q_make(3, 7)), q_make(-1, 5));  // exact or not ok
+        if (w.ok) {
+            mpq_class ww = mpq_class(mpz_of(n), mpz_of(d)) * mpq_class(3, 7) - mpq_class(1, 5);
+            ww.canonicalize();
+            BOOST_TEST(mpz_of(w.n) == ww.get_num());
+            BOOST_TEST(mpz_of(w.d) == ww.get_den());
+        }
+    }
+    BOOST_TEST(written > alhazen_test::iterations(2000));
+    BOOST_TEST((isqrt128((u128(1) << 120) - 1) == (u128(1) << 60) - 1));  // floor(sqrt(2^120 - 1))
+    BOOST_TEST((isqrt128(u128(1) << 120) == u128(1) << 60));
+}
+
 BOOST_AUTO_TEST_CASE(grazing_zero_coordinates_are_exact) {
     // grazing_coordinate_is_zero in integers (small inputs) against the exact sign of T_i.
     const std::uint64_t seed = alhazen_test::test_seed("grazing_zero_coordinates_are_exact", 0x62a);

@@ -26,9 +26,13 @@
 // std::invalid_argument naming the field (require_finite, as on the other
 // paths), and an exception of the exact fallback (std::bad_alloc, a resource
 // limit) propagates to the caller; no N is ever made up.
-#include <gmpxx.h>
-
+// <cmath> before <gmpxx.h>: gmpxx.h declares its own ::sqrt templates (mpz, mpf)
+// first otherwise, and GCC then compiles every std::sqrt(double) of the kernels
+// to a call of libm's sqrt (with its errno wrapper) instead of the one
+// instruction -fno-math-errno allows (sqrtsd); same value, correctly rounded.
 #include <cmath>
+
+#include <gmpxx.h>
 
 #include "alhazen/alhazen.hpp"
 #include "core/rounding.hpp"
@@ -98,9 +102,9 @@ ALHAZEN_INLINE FastResult fast_kernel(const DoubleQuery& q) {
         exact_fallback(q, out.n);
         return out;
     }
-    const ExactDiffs e = exact_diffs(q, 1.0 / fv.up);
     ClosedKind ck;
     if (closed_kind_of(fl, ck)) {
+        const ExactDiffs e = exact_diffs(q, 1.0 / fv.up);
         // Parallel, grazing, pole: the closed form, correctly rounded when its
         // enclosure decides (degenerate.hpp), else exactly (GMP).
         ClosedN cn;
@@ -110,6 +114,10 @@ ALHAZEN_INLINE FastResult fast_kernel(const DoubleQuery& q) {
         else
             exact_fallback(q, out.n);
     } else {
+        // The generic case never reads e.exact (the filter's scaling is exact for the
+        // rounded differences; a low part lost to underflow is below the contract's
+        // absolute term): its 13 checks are skipped, as in the SIMD kernel.
+        const ExactDiffs e = exact_diffs<false>(q, 1.0 / fv.up);
         PlaneApprox pa = plane_solve<F>(fv);
         if (!pa.ok) parallel_start(fv, pa.x, pa.y);
         const Refined rf = refine_xy<F, true>(e, fv, pa.x, pa.y, pa.ok ? 6 : 10, 0x1p-20);

@@ -40,7 +40,8 @@
 namespace alhazen::paths {
 
 /// Exact differences S-C, L-C as double-double pairs, scaled by `down`;
-/// exact == true when the scaling lost nothing.
+/// exact == true when the scaling lost nothing (exact_diffs<true>; false when
+/// not checked).
 struct ExactDiffs {
     std::array<DD, 3> s, l;
     std::array<double, 3> c{};  ///< the centre, scaled (rounded: used only in error estimates)
@@ -48,12 +49,16 @@ struct ExactDiffs {
     bool exact = true;
 };
 
+/// Returns the scaled exact differences; Check: whether to find out if the
+/// scaling was exact (else e.exact is false, unknown).
+template <bool Check = true>
 ALHAZEN_INLINE ExactDiffs exact_diffs(const DoubleQuery& q, double down) noexcept {
     ExactDiffs e;
+    e.exact = Check;
     const double up = 1.0 / down;  // exact: down is a power of two
     auto sc = [&](double x) {
         const double y = x * down;
-        e.exact = e.exact && (y * up == x);
+        if constexpr (Check) e.exact = e.exact && (y * up == x);
         return y;
     };
     for (int i = 0; i < 3; ++i) {

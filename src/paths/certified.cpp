@@ -28,9 +28,12 @@
 // does this path (its text is the canonical rational of C_i).
 // Enclosure text: endpoints rounded outward to the grid 2^-(bits+3) and
 // kept binary (core::dyadic_endpoint; written by the writers in MPFR's "%Ra" form, core::hex_dyadic); 2r <= 2^-(bits+1) guarantees width <= 2^-bits.
+// <cmath> before <gmpxx.h>: else gmpxx's ::sqrt templates make every std::sqrt(double)
+// of this file a libm call despite -fno-math-errno (docs/numeric.md).
+#include <cmath>
+
 #include <gmpxx.h>
 
-#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <optional>

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "core/interval.hpp"
+#include "paths/krawczyk.hpp"
 
 namespace alhazen::paths {
 
@@ -34,101 +35,161 @@ double mag_up(mpfr_srcptr z) {
     return std::fabs(d);
 }
 
+// The bits the exact value h + l of a double-double needs (from the leading bit of the larger
+// part, one more for a carry, to the last bit of the smaller): at least 53.
+mpfr_prec_t dd_prec(DD v) {
+    if (v.h == 0.0 || v.l == 0.0) return 53;
+    return static_cast<mpfr_prec_t>(std::abs(std::ilogb(v.h) - std::ilogb(v.l)) + 55);
+}
+
+// z = RN_p(v) (set_dd at precision p), stored in min(p, dd_prec(v)) bits: when v fits, the
+// value is v exactly at either precision, so it is the same number; fewer limbs make the
+// products with it cheaper (MPFR rounds every result correctly: values, not storage, decide).
+void set_dd_prec(mpfr_ptr z, DD v, mpfr_prec_t p) {
+    mpfr_set_prec(z, std::min(p, dd_prec(v)));
+    set_dd(z, v);
+}
+
+// The temporaries of one continuation, allocated once (at the largest precision it uses;
+// mpfr_set_prec within the allocated size reallocates nothing) instead of per evaluation.
+struct Work {
+    explicit Work(mpfr_prec_t pmax)
+        : s(pmax), l(pmax), n(pmax), nn(pmax), nl(pmax), ns(pmax), B(pmax), K(pmax), r2(pmax), f1(pmax), f2(pmax),
+          t(pmax), j11(pmax), j12(pmax), j21(pmax), j22(pmax), det(pmax), dx(pmax), dy(pmax), prod(2 * pmax + 128),
+          lo(pmax), hi(pmax), a(128), b(128), small(64) {}
+    MpfrVar s, l, n, nn, nl, ns, B, K, r2, f1, f2, t;
+    MpfrVar j11, j12, j21, j22, det, dx, dy;
+    MpfrVar prod;          // exact products (fma below)
+    MpfrVar lo, hi, a, b;  // step 4 and the box tests
+    MpfrVar small;         // 64-bit scratch
+};
+
+// r = RN(a b + c) at r's precision: the product exact in w.prod (prec(a) + prec(b) bits), then one
+// correctly rounded addition: the value mpfr_fma gives, without its temporary allocation.
+void fma_exact(Work& w, mpfr_ptr r, mpfr_srcptr a, mpfr_srcptr b, mpfr_srcptr c) {
+    mpfr_set_prec(w.prod, mpfr_get_prec(a) + mpfr_get_prec(b));
+    mpfr_mul(w.prod, a, b, MPFR_RNDN);  // exact
+    mpfr_add(r, w.prod, c, MPFR_RNDN);
+}
+
+// The a priori bounds' expressions on absolute values (continuation.hpp, step 2).
+struct Perm {
+    double p1 = 0.0, p2 = 0.0;
+};
+
+// F(x, y) at precision p in round to nearest, into w.f1, w.f2 (and N.l into w.nl); with jac,
+// also N.s, B, K (w.ns, w.B, w.K: the Jacobian's entries, approximations); with perm, the
+// expressions perm1, perm2 of the bound |F^ - F| <= 16 u perm (p >= 106: R^2 exact).  One
+// evaluation serves Newton's step (jac) and Krawczyk's residual (perm).
+bool eval_F(Work& w, mpfr_srcptr x, mpfr_srcptr y, const ExactDiffs& e, mpfr_prec_t p, bool jac, Perm* perm) {
+    mpfr_set_prec(w.n, p);
+    mpfr_set_prec(w.nn, p);
+    mpfr_set_prec(w.nl, p);
+    mpfr_set_zero(w.nn, 1);
+    mpfr_set_zero(w.nl, 1);
+    if (jac) {
+        mpfr_set_prec(w.ns, p);
+        mpfr_set_prec(w.B, p);
+        mpfr_set_prec(w.K, p);
+        mpfr_set_zero(w.ns, 1);
+        mpfr_set_zero(w.B, 1);
+        mpfr_set_zero(w.K, 1);
+    }
+    const double ax = perm ? mag_up(x) : 0.0, ay = perm ? mag_up(y) : 0.0;
+    double perm_nn = 0.0, perm_nl = 0.0;
+    for (int j = 0; j < 3; ++j) {
+        set_dd_prec(w.s, e.s[j], p);
+        set_dd_prec(w.l, e.l[j], p);
+        mpfr_mul(w.n, x, w.s, MPFR_RNDN);
+        fma_exact(w, w.n, y, w.l, w.n);
+        fma_exact(w, w.nn, w.n, w.n, w.nn);
+        fma_exact(w, w.nl, w.n, w.l, w.nl);
+        if (jac) {
+            fma_exact(w, w.ns, w.n, w.s, w.ns);
+            fma_exact(w, w.B, w.s, w.l, w.B);
+            fma_exact(w, w.K, w.l, w.l, w.K);
+        }
+        if (perm) {
+            const double pj = ax * mag_dd(e.s[j]) + ay * mag_dd(e.l[j]);
+            perm_nn += pj * pj;
+            perm_nl += pj * mag_dd(e.l[j]);
+        }
+    }
+    // R^2 = RN_p(r^2): exact in 106 bits, so kept in min(p, 106) bits (the same value).
+    mpfr_set_prec(w.r2, std::min<mpfr_prec_t>(p, 106));
+    mpfr_set_d(w.r2, e.r, MPFR_RNDN);
+    mpfr_sqr(w.r2, w.r2, MPFR_RNDN);
+    mpfr_set_prec(w.f1, p);
+    mpfr_set_prec(w.f2, p);
+    mpfr_set_prec(w.t, p);
+    mpfr_sub(w.f1, w.nn, w.r2, MPFR_RNDN);
+    mpfr_sub(w.t, x, y, MPFR_RNDN);
+    mpfr_sub_ui(w.t, w.t, 1, MPFR_RNDN);
+    mpfr_mul(w.t, w.t, w.r2, MPFR_RNDN);
+    mpfr_mul_2ui(w.f2, y, 1, MPFR_RNDN);
+    fma_exact(w, w.f2, w.f2, w.nl, w.t);
+    if (perm) {
+        const double R2 = e.r * e.r * (1.0 + 0x1p-50);
+        // At most 12 (F1) and 10 (F2) roundings per term: gamma_12 <= 16 u; 1 + 2^-40 covers the
+        // roundings of these double sums (fewer than 30).
+        perm->p1 = (perm_nn + R2) * (1.0 + 0x1p-40);
+        perm->p2 = (2.0 * ay * perm_nl + R2 * (ax + ay + 1.0)) * (1.0 + 0x1p-40);
+        if (!std::isfinite(perm->p1) || !std::isfinite(perm->p2)) return false;
+    }
+    return true;
+}
+
 // One Newton step on F from (x, y) at precision p (approximations only; Krawczyk's test
 // checks the result).  step: the exponent of max(|dx|, |dy|) (LONG_MIN when both are 0).
-bool newton_step(mpfr_ptr x, mpfr_ptr y, const ExactDiffs& e, mpfr_prec_t p, long& step) {
+bool newton_step(Work& w, mpfr_ptr x, mpfr_ptr y, const ExactDiffs& e, mpfr_prec_t p, long& step) {
     mpfr_prec_round(x, p, MPFR_RNDN);
     mpfr_prec_round(y, p, MPFR_RNDN);
-    MpfrVar s(p), l(p), n(p), nn(p), nl(p), ns(p), B(p), K(p), r2(p), f1(p), f2(p), t(p);
-    MpfrVar j11(p), j12(p), j21(p), j22(p), det(p), dx(p), dy(p);
-    for (mpfr_ptr z : {static_cast<mpfr_ptr>(nn), static_cast<mpfr_ptr>(nl), static_cast<mpfr_ptr>(ns),
-                       static_cast<mpfr_ptr>(B), static_cast<mpfr_ptr>(K)})
-        mpfr_set_zero(z, 1);
-    for (int j = 0; j < 3; ++j) {
-        set_dd(s, e.s[j]);
-        set_dd(l, e.l[j]);
-        mpfr_mul(n, x, s, MPFR_RNDN);
-        mpfr_fma(n, y, l, n, MPFR_RNDN);
-        mpfr_fma(nn, n, n, nn, MPFR_RNDN);
-        mpfr_fma(nl, n, l, nl, MPFR_RNDN);
-        mpfr_fma(ns, n, s, ns, MPFR_RNDN);
-        mpfr_fma(B, s, l, B, MPFR_RNDN);
-        mpfr_fma(K, l, l, K, MPFR_RNDN);
-    }
-    mpfr_set_d(r2, e.r, MPFR_RNDN);
-    mpfr_sqr(r2, r2, MPFR_RNDN);
-    mpfr_sub(f1, nn, r2, MPFR_RNDN);
-    mpfr_sub(t, x, y, MPFR_RNDN);
-    mpfr_sub_ui(t, t, 1, MPFR_RNDN);
-    mpfr_mul(t, t, r2, MPFR_RNDN);
-    mpfr_mul_2ui(f2, y, 1, MPFR_RNDN);
-    mpfr_fma(f2, f2, nl, t, MPFR_RNDN);
+    eval_F(w, x, y, e, p, true, nullptr);
+    for (mpfr_ptr z : {static_cast<mpfr_ptr>(w.j11), static_cast<mpfr_ptr>(w.j12), static_cast<mpfr_ptr>(w.j21),
+                       static_cast<mpfr_ptr>(w.j22), static_cast<mpfr_ptr>(w.det), static_cast<mpfr_ptr>(w.dx),
+                       static_cast<mpfr_ptr>(w.dy)})
+        mpfr_set_prec(z, p);
     // J = [[2 N.s, 2 N.l], [2 B y + R^2, 2 N.l + 2 K y - R^2]]
-    mpfr_mul_2ui(j11, ns, 1, MPFR_RNDN);
-    mpfr_mul_2ui(j12, nl, 1, MPFR_RNDN);
-    mpfr_mul(j21, B, y, MPFR_RNDN);
-    mpfr_mul_2ui(j21, j21, 1, MPFR_RNDN);
-    mpfr_add(j21, j21, r2, MPFR_RNDN);
-    mpfr_fma(j22, K, y, nl, MPFR_RNDN);
-    mpfr_mul_2ui(j22, j22, 1, MPFR_RNDN);
-    mpfr_sub(j22, j22, r2, MPFR_RNDN);
-    mpfr_mul(det, j11, j22, MPFR_RNDN);
-    mpfr_mul(t, j12, j21, MPFR_RNDN);
-    mpfr_sub(det, det, t, MPFR_RNDN);
-    if (mpfr_zero_p(det) || !mpfr_number_p(det)) return false;
-    mpfr_mul(dx, j22, f1, MPFR_RNDN);
-    mpfr_mul(t, j12, f2, MPFR_RNDN);
-    mpfr_sub(dx, dx, t, MPFR_RNDN);
-    mpfr_div(dx, dx, det, MPFR_RNDN);
-    mpfr_mul(dy, j11, f2, MPFR_RNDN);
-    mpfr_mul(t, j21, f1, MPFR_RNDN);
-    mpfr_sub(dy, dy, t, MPFR_RNDN);
-    mpfr_div(dy, dy, det, MPFR_RNDN);
-    mpfr_sub(x, x, dx, MPFR_RNDN);
-    mpfr_sub(y, y, dy, MPFR_RNDN);
+    mpfr_mul_2ui(w.j11, w.ns, 1, MPFR_RNDN);
+    mpfr_mul_2ui(w.j12, w.nl, 1, MPFR_RNDN);
+    mpfr_mul(w.j21, w.B, y, MPFR_RNDN);
+    mpfr_mul_2ui(w.j21, w.j21, 1, MPFR_RNDN);
+    mpfr_add(w.j21, w.j21, w.r2, MPFR_RNDN);
+    fma_exact(w, w.j22, w.K, y, w.nl);
+    mpfr_mul_2ui(w.j22, w.j22, 1, MPFR_RNDN);
+    mpfr_sub(w.j22, w.j22, w.r2, MPFR_RNDN);
+    mpfr_mul(w.det, w.j11, w.j22, MPFR_RNDN);
+    mpfr_mul(w.t, w.j12, w.j21, MPFR_RNDN);
+    mpfr_sub(w.det, w.det, w.t, MPFR_RNDN);
+    if (mpfr_zero_p(w.det) || !mpfr_number_p(w.det)) return false;
+    mpfr_mul(w.dx, w.j22, w.f1, MPFR_RNDN);
+    mpfr_mul(w.t, w.j12, w.f2, MPFR_RNDN);
+    mpfr_sub(w.dx, w.dx, w.t, MPFR_RNDN);
+    mpfr_div(w.dx, w.dx, w.det, MPFR_RNDN);
+    mpfr_mul(w.dy, w.j11, w.f2, MPFR_RNDN);
+    mpfr_mul(w.t, w.j21, w.f1, MPFR_RNDN);
+    mpfr_sub(w.dy, w.dy, w.t, MPFR_RNDN);
+    mpfr_div(w.dy, w.dy, w.det, MPFR_RNDN);
+    mpfr_sub(x, x, w.dx, MPFR_RNDN);
+    mpfr_sub(y, y, w.dy, MPFR_RNDN);
     if (!mpfr_number_p(x) || !mpfr_number_p(y)) return false;
     step = LONG_MIN;
-    if (!mpfr_zero_p(dx)) step = static_cast<long>(mpfr_get_exp(dx));
-    if (!mpfr_zero_p(dy)) step = std::max(step, static_cast<long>(mpfr_get_exp(dy)));
+    if (!mpfr_zero_p(w.dx)) step = static_cast<long>(mpfr_get_exp(w.dx));
+    if (!mpfr_zero_p(w.dy)) step = std::max(step, static_cast<long>(mpfr_get_exp(w.dy)));
     return true;
 }
 
 // F(x, y) at precision p >= 106 (R^2 exact) in round to nearest, scaled by 2^t, as double
 // intervals containing 2^t F (the a priori bound of continuation.hpp, step 2).
-bool residual_scaled(mpfr_srcptr x, mpfr_srcptr y, const ExactDiffs& e, mpfr_prec_t p, long t, Iv& F1, Iv& F2) {
-    MpfrVar s(p), l(p), n(p), nn(p), nl(p), r2(p), f1(p), f2(p), u(p), ebound(64);
-    mpfr_set_zero(nn, 1);
-    mpfr_set_zero(nl, 1);
-    const double ax = mag_up(x), ay = mag_up(y);
-    double perm_nn = 0.0, perm_nl = 0.0;
-    for (int j = 0; j < 3; ++j) {
-        set_dd(s, e.s[j]);
-        set_dd(l, e.l[j]);
-        mpfr_mul(n, x, s, MPFR_RNDN);
-        mpfr_fma(n, y, l, n, MPFR_RNDN);
-        mpfr_fma(nn, n, n, nn, MPFR_RNDN);
-        mpfr_fma(nl, n, l, nl, MPFR_RNDN);
-        const double pj = ax * mag_dd(e.s[j]) + ay * mag_dd(e.l[j]);
-        perm_nn += pj * pj;
-        perm_nl += pj * mag_dd(e.l[j]);
-    }
-    mpfr_set_d(r2, e.r, MPFR_RNDN);
-    mpfr_sqr(r2, r2, MPFR_RNDN);  // exact: p >= 106
-    mpfr_sub(f1, nn, r2, MPFR_RNDN);
-    mpfr_sub(u, x, y, MPFR_RNDN);
-    mpfr_sub_ui(u, u, 1, MPFR_RNDN);
-    mpfr_mul(u, u, r2, MPFR_RNDN);
-    mpfr_mul_2ui(f2, y, 1, MPFR_RNDN);
-    mpfr_fma(f2, f2, nl, u, MPFR_RNDN);
-    const double R2 = e.r * e.r * (1.0 + 0x1p-50);
-    // At most 12 (F1) and 10 (F2) roundings per term: gamma_12 <= 16 u; 1 + 2^-40 covers the
-    // roundings of these double sums (fewer than 30).
-    const double perm1 = (perm_nn + R2) * (1.0 + 0x1p-40);
-    const double perm2 = (2.0 * ay * perm_nl + R2 * (ax + ay + 1.0)) * (1.0 + 0x1p-40);
-    if (!std::isfinite(perm1) || !std::isfinite(perm2)) return false;
-    auto to_iv = [&](mpfr_ptr f, double perm, Iv& out) {
+bool residual_scaled(Work& w, mpfr_srcptr x, mpfr_srcptr y, const ExactDiffs& e, mpfr_prec_t p, long t, Iv& F1,
+                     Iv& F2) {
+    Perm perm;
+    if (!eval_F(w, x, y, e, p, false, &perm)) return false;
+    mpfr_ptr ebound = w.small;
+    mpfr_set_prec(ebound, 64);
+    auto to_iv = [&](mpfr_ptr f, double pm, Iv& out) {
         mpfr_mul_2si(f, f, t, MPFR_RNDN);  // exact (no overflow: |f| is tiny)
-        mpfr_set_d(ebound, 16.0 * perm, MPFR_RNDU);
+        mpfr_set_d(ebound, 16.0 * pm, MPFR_RNDU);
         mpfr_mul_2si(ebound, ebound, t - static_cast<long>(p), MPFR_RNDU);
         const double m = mpfr_get_d(f, MPFR_RNDN);
         const double eb = mpfr_get_d(ebound, MPFR_RNDU);
@@ -136,7 +197,7 @@ bool residual_scaled(mpfr_srcptr x, mpfr_srcptr y, const ExactDiffs& e, mpfr_pre
         out = Iv{m, rad_up(eb + 0x1p-52 * std::fabs(m))};
         return std::isfinite(m) && std::isfinite(out.r);
     };
-    return to_iv(f1, perm1, F1) && to_iv(f2, perm2, F2);
+    return to_iv(w.f1, perm.p1, F1) && to_iv(w.f2, perm.p2, F2);
 }
 
 // The double-double box's solution in MPFR: x in mx + 2^-t kx (kx a double interval).
@@ -147,16 +208,10 @@ struct Box {
 
 // Krawczyk's test (continuation.hpp, step 2) at (mx, my) with rho = 2^-t: true and the
 // offsets of the zero (scaled by 2^t) when K(X) - m lies strictly inside [-rho, rho]^2.
-bool krawczyk_mpfr(mpfr_srcptr mx, mpfr_srcptr my, const ExactDiffs& e, mpfr_prec_t pf, long t, Box& out) {
+bool krawczyk_mpfr(Work& w, mpfr_srcptr mx, mpfr_srcptr my, const ExactDiffs& e, mpfr_prec_t pf, long t, Box& out) {
     Iv F1, F2;
-    if (!residual_scaled(mx, my, e, pf, t, F1, F2)) return false;
-    Iv A = iv_exact(0.0), B = iv_exact(0.0), K = iv_exact(0.0);
-    for (int i = 0; i < 3; ++i) {
-        const Iv si{e.s[i].h, std::fabs(e.s[i].l)}, li{e.l[i].h, std::fabs(e.l[i].l)};
-        A = iv_add(A, iv_mul(si, si));
-        B = iv_add(B, iv_mul(si, li));
-        K = iv_add(K, iv_mul(li, li));
-    }
+    if (!residual_scaled(w, mx, my, e, pf, t, F1, F2)) return false;
+    const InvariantsIv inv = invariants_iv(e);  // krawczyk.hpp
     const double r2h = e.r * e.r, r2l = std::fma(e.r, e.r, -r2h);  // R^2 = r2h + r2l exactly (r >= 2^-400)
     const Iv R2i{r2h, std::fabs(r2l)};
     // X = m + [-rho, rho]^2 inside these double intervals (|m - RN(m)| <= 2^-53 |RN(m)|;
@@ -164,25 +219,18 @@ bool krawczyk_mpfr(mpfr_srcptr mx, mpfr_srcptr my, const ExactDiffs& e, mpfr_pre
     const double xd = mpfr_get_d(mx, MPFR_RNDN), yd = mpfr_get_d(my, MPFR_RNDN);
     const double rho_d = t <= 1000 ? std::ldexp(1.0, static_cast<int>(-t)) : 0x1p-1000;
     const Iv xi{xd, rad_up(0x1p-52 * std::fabs(xd) + rho_d)}, yi{yd, rad_up(0x1p-52 * std::fabs(yd) + rho_d)};
-    const Iv two{2.0, 0.0};
-    const Iv J11 = iv_mul(two, iv_add(iv_mul(xi, A), iv_mul(yi, B)));
-    const Iv J12 = iv_mul(two, iv_add(iv_mul(xi, B), iv_mul(yi, K)));
-    const Iv J21 = iv_add(iv_mul(iv_mul(two, B), yi), R2i);
-    const Iv J22 = iv_sub(iv_add(iv_mul(iv_mul(two, B), xi), iv_mul(iv_mul(Iv{4.0, 0.0}, K), yi)), R2i);
+    const Mat2Iv J = jacobian_iv(inv, R2i, xi, yi);
     // Y: the inverse of the midpoint Jacobian (any real matrix: approximation).
-    const double det = J11.m * J22.m - J12.m * J21.m;
+    const double det = J.a11.m * J.a22.m - J.a12.m * J.a21.m;
     if (!(std::fabs(det) > 0.0) || !std::isfinite(det)) return false;
-    const double Y11 = J22.m / det, Y12 = -J12.m / det, Y21 = -J21.m / det, Y22 = J11.m / det;
-    const Iv M11 = iv_sub(iv_exact(1.0), iv_add(iv_mul_d(J11, Y11), iv_mul_d(J21, Y12)));
-    const Iv M12 = iv_mul_d(iv_add(iv_mul_d(J12, Y11), iv_mul_d(J22, Y12)), -1.0);
-    const Iv M21 = iv_mul_d(iv_add(iv_mul_d(J11, Y21), iv_mul_d(J21, Y22)), -1.0);
-    const Iv M22 = iv_sub(iv_exact(1.0), iv_add(iv_mul_d(J12, Y21), iv_mul_d(J22, Y22)));
+    const double Y11 = J.a22.m / det, Y12 = -J.a12.m / det, Y21 = -J.a21.m / det, Y22 = J.a11.m / det;
+    const Mat2Iv M = contraction_iv(J, Y11, Y12, Y21, Y22);  // I - Y J(X)
     const Iv d1 = iv_add(iv_mul_d(F1, Y11), iv_mul_d(F2, Y12));
     const Iv d2 = iv_add(iv_mul_d(F1, Y21), iv_mul_d(F2, Y22));
     // Scaled by 2^t: rho is 1, K(X) - m = -d + M [-1, 1]^2.
     out.t = t;
-    out.kx = Iv{-d1.m, rad_up(d1.r + iv_mag(M11) + iv_mag(M12))};
-    out.ky = Iv{-d2.m, rad_up(d2.r + iv_mag(M21) + iv_mag(M22))};
+    out.kx = Iv{-d1.m, rad_up(d1.r + iv_mag(M.a11) + iv_mag(M.a12))};
+    out.ky = Iv{-d2.m, rad_up(d2.r + iv_mag(M.a21) + iv_mag(M.a22))};
     return iv_mag(out.kx) < 1.0 && iv_mag(out.ky) < 1.0;
 }
 
@@ -197,56 +245,65 @@ void offset_bounds(mpfr_ptr a, mpfr_ptr b, const Iv& k, long t) {
 }
 
 // [lo, hi] (outward, at their precision) containing the real interval c + 2^-t k.
-void add_offset(mpfr_ptr lo, mpfr_ptr hi, mpfr_srcptr c, const Iv& k, long t) {
-    MpfrVar a(64), b(64);
-    offset_bounds(a, b, k, t);
-    mpfr_add(lo, c, a, MPFR_RNDD);
-    mpfr_add(hi, c, b, MPFR_RNDU);
+void add_offset(Work& w, mpfr_ptr lo, mpfr_ptr hi, mpfr_srcptr c, const Iv& k, long t) {
+    mpfr_set_prec(w.a, 64);
+    mpfr_set_prec(w.b, 64);
+    offset_bounds(w.a, w.b, k, t);
+    mpfr_add(lo, c, w.a, MPFR_RNDD);
+    mpfr_add(hi, c, w.b, MPFR_RNDU);
 }
 
 // True when [lo, hi] lies inside the real interval [v.m - v.r, v.m + v.r].
-bool inside(mpfr_srcptr lo, mpfr_srcptr hi, const Iv& v) {
-    MpfrVar a(128), b(128);
-    mpfr_set_d(a, v.m, MPFR_RNDU);
-    mpfr_sub_d(a, a, v.r, MPFR_RNDU);  // >= v.m - v.r
-    mpfr_set_d(b, v.m, MPFR_RNDD);
-    mpfr_add_d(b, b, v.r, MPFR_RNDD);  // <= v.m + v.r
-    return mpfr_cmp(lo, a) >= 0 && mpfr_cmp(hi, b) <= 0;
+bool inside(Work& w, mpfr_srcptr lo, mpfr_srcptr hi, const Iv& v) {
+    mpfr_set_prec(w.a, 128);
+    mpfr_set_prec(w.b, 128);
+    mpfr_set_d(w.a, v.m, MPFR_RNDU);
+    mpfr_sub_d(w.a, w.a, v.r, MPFR_RNDU);  // >= v.m - v.r
+    mpfr_set_d(w.b, v.m, MPFR_RNDD);
+    mpfr_add_d(w.b, w.b, v.r, MPFR_RNDD);  // <= v.m + v.r
+    return mpfr_cmp(lo, w.a) >= 0 && mpfr_cmp(hi, w.b) <= 0;
 }
 
 // The endpoint z rounded outward (down when down) to 2^-(bits+3) of its binade's grid
-// (at least 8 bits), as MPFR's "%Ra" text.
-std::string endpoint_text(mpfr_srcptr z, int bits, bool down) {
+// (at least 8 bits), as MPFR's "%Ra" text (ra_text).  r: scratch.
+std::string endpoint_text(mpfr_ptr r, mpfr_srcptr z, int bits, bool down) {
     if (mpfr_zero_p(z)) return "0x0p+0";  // either sign of zero: the exact path's text
     mpfr_prec_t q = static_cast<mpfr_prec_t>(mpfr_get_prec(z));
     q = std::min(q, static_cast<mpfr_prec_t>(std::max(8L, mpfr_get_exp(z) + bits + 3)));
-    MpfrVar r(q);
+    mpfr_set_prec(r, q);
     mpfr_set(r, z, down ? MPFR_RNDD : MPFR_RNDU);
-    char* s = nullptr;
-    if (mpfr_asprintf(&s, "%Ra", static_cast<mpfr_ptr>(r)) < 0 || !s) return std::string();
-    std::string out(s);
-    mpfr_free_str(s);
-    return out;
+    return ra_text(r);
+}
+
+// The largest precision step 4 uses for coordinate i (pN of continuation.hpp).
+mpfr_prec_t finish_prec(const DoubleQuery& q, double up, int i, int bits) {
+    const int k = std::ilogb(up);  // up = 2^k exactly
+    const double c = q.center[i];
+    const long ec = c == 0.0 ? LONG_MIN / 4 : std::ilogb(c) + 1;
+    const long E = std::max(ec, static_cast<long>(k) + 2);  // |N_i| <= |C_i| + up |N| < 2^E
+    return static_cast<mpfr_prec_t>(std::max<long>(64, E + bits + 12));
 }
 
 // Step 4: coordinate i from x in mx + 2^-t kx, y in my + 2^-t ky.
-bool finish(const DoubleQuery& q, const ExactDiffs& e, double up, mpfr_srcptr mx, mpfr_srcptr my, const Box& bx,
-            int bits, bool want_enclosure, const std::array<bool, 3>& round, const std::array<bool, 3>& enclose,
-            Result& res) {
+bool finish(Work& w, const DoubleQuery& q, const ExactDiffs& e, double up, mpfr_srcptr mx, mpfr_srcptr my,
+            const Box& bx, int bits, bool want_enclosure, const std::array<bool, 3>& round,
+            const std::array<bool, 3>& enclose, Result& res) {
     const int k = std::ilogb(up);  // up = 2^k exactly
     const double ax = mag_up(mx), ay = mag_up(my);
     for (int i = 0; i < 3; ++i) {
         const bool enc = want_enclosure && enclose[i];
         if (!round[i] && !enc) continue;
         const double c = q.center[i];
-        const long ec = c == 0.0 ? LONG_MIN / 4 : std::ilogb(c) + 1;
-        const long E = std::max(ec, static_cast<long>(k) + 2);  // |N_i| <= |C_i| + up |N| < 2^E
-        const mpfr_prec_t pN = static_cast<mpfr_prec_t>(std::max<long>(64, E + bits + 12));
-        MpfrVar si(pN), li(pN), mid(pN), lo(pN), hi(pN), err(64);
-        set_dd(si, e.s[i]);
-        set_dd(li, e.l[i]);
-        mpfr_mul(mid, mx, si, MPFR_RNDN);
-        mpfr_fma(mid, my, li, mid, MPFR_RNDN);
+        const mpfr_prec_t pN = finish_prec(q, up, i, bits);
+        mpfr_ptr mid = w.n, lo = w.lo, hi = w.hi, err = w.small;
+        mpfr_set_prec(mid, pN);
+        mpfr_set_prec(lo, pN);
+        mpfr_set_prec(hi, pN);
+        mpfr_set_prec(err, 64);
+        set_dd_prec(w.s, e.s[i], pN);
+        set_dd_prec(w.l, e.l[i], pN);
+        mpfr_mul(mid, mx, w.s, MPFR_RNDN);
+        fma_exact(w, mid, my, w.l, mid);
         mpfr_mul_2si(mid, mid, k, MPFR_RNDN);  // exact
         mpfr_add_d(mid, mid, c, MPFR_RNDN);
         // |mid - (C_i + up (mx s_i + my l_i))| <= 8 u (|C_i| + 2 up P_i), u = 2^-pN.
@@ -259,26 +316,26 @@ bool finish(const DoubleQuery& q, const ExactDiffs& e, double up, mpfr_srcptr mx
         const Iv si_iv{e.s[i].h, std::fabs(e.s[i].l)}, li_iv{e.l[i].h, std::fabs(e.l[i].l)};
         const Iv off = iv_add(iv_mul(bx.kx, si_iv), iv_mul(bx.ky, li_iv));
         if (!std::isfinite(off.m) || !std::isfinite(off.r)) return false;
-        MpfrVar a(64), b(64);
-        offset_bounds(a, b, off, bx.t - k);
+        mpfr_set_prec(w.a, 64);
+        mpfr_set_prec(w.b, 64);
+        offset_bounds(w.a, w.b, off, bx.t - k);
         mpfr_sub(lo, mid, err, MPFR_RNDD);
-        mpfr_add(lo, lo, a, MPFR_RNDD);
+        mpfr_add(lo, lo, w.a, MPFR_RNDD);
         mpfr_add(hi, mid, err, MPFR_RNDU);
-        mpfr_add(hi, hi, b, MPFR_RNDU);
+        mpfr_add(hi, hi, w.b, MPFR_RNDU);
         if (!mpfr_number_p(lo) || !mpfr_number_p(hi) || mpfr_cmp(lo, hi) > 0) return false;
         if (round[i]) {
             // RN is monotone: equal roundings of both ends (both nonzero, one sign) decide it.
-            const int slo = mpfr_sgn(static_cast<mpfr_ptr>(lo)), shi = mpfr_sgn(static_cast<mpfr_ptr>(hi));
+            const int slo = mpfr_sgn(lo), shi = mpfr_sgn(hi);
             if (slo == 0 || shi == 0 || (slo > 0) != (shi > 0)) return false;
             const double dlo = mpfr_get_d(lo, MPFR_RNDN), dhi = mpfr_get_d(hi, MPFR_RNDN);
             if (!std::isfinite(dlo) || std::memcmp(&dlo, &dhi, sizeof dlo) != 0) return false;
             res.n[i] = dlo;
         }
         if (enc) {
-            MpfrVar w(64);
-            mpfr_sub(w, hi, lo, MPFR_RNDU);
-            if (mpfr_cmp_si_2exp(w, 1, -(bits + 1)) > 0) return false;
-            std::string tl = endpoint_text(lo, bits, true), th = endpoint_text(hi, bits, false);
+            mpfr_sub(err, hi, lo, MPFR_RNDU);
+            if (mpfr_cmp_si_2exp(err, 1, -(bits + 1)) > 0) return false;
+            std::string tl = endpoint_text(w.t, lo, bits, true), th = endpoint_text(w.t, hi, bits, false);
             if (tl.empty() || th.empty()) return false;
             // Each endpoint moved outward by at most 2^-(bits+3): width <= 2^-bits.
             res.enclosure[i].lo = Endpoint(std::move(tl));
@@ -297,6 +354,60 @@ void iv_dd(core::Ival& z, DD v) {
 }
 
 }  // namespace
+
+std::string ra_text(mpfr_srcptr z) {
+    // z = 0.b_0 b_1 ... b_(q-1) 2^E (b_0 = 1), the bits in the limbs d[nl-1] (most significant)
+    // down to d[0]; q rounded up to whole limbs (the extra bits are 0).  With P = E - 1 the
+    // exponent of b_0, e4 = 4 floor(P/4): the lead digit is b_0 .. b_(L-1), L = P - e4 + 1, and
+    // the fraction digits are the nibbles from b_L through the last 1 bit (zero-padded).
+    static_assert(GMP_NUMB_BITS == 64, "64-bit limbs");
+    static const char hex[] = "0123456789abcdef";
+    const mp_limb_t* d = static_cast<const mp_limb_t*>(mpfr_custom_get_significand(z));
+    const long nl = (static_cast<long>(mpfr_get_prec(z)) + 63) / 64;
+    // The 64 bits b_i .. b_(i+63) (0 past the significand), i < 64 nl.
+    auto word = [&](long i) -> std::uint64_t {
+        const long a = nl - 1 - i / 64, off = i % 64;
+        std::uint64_t w = static_cast<std::uint64_t>(d[a]) << off;
+        if (off != 0 && a > 0) w |= static_cast<std::uint64_t>(d[a - 1]) >> (64 - off);
+        return w;
+    };
+    long last = 0;  // the index of the last 1 bit (b_0 = 1)
+    for (long j = 0; j < nl; ++j)
+        if (d[j] != 0) {
+            last = (nl - 1 - j) * 64 + (63 - __builtin_ctzll(static_cast<unsigned long long>(d[j])));
+            break;
+        }
+    const long P = static_cast<long>(mpfr_get_exp(z)) - 1;
+    const long e4 = 4 * (P >= 0 ? P / 4 : -((-P + 3) / 4));
+    const long L = P - e4 + 1;  // 1 to 4
+    const long nd = last >= L ? (last - L) / 4 + 1 : 0;
+    std::string out(static_cast<std::size_t>(nd + 32), '\0');
+    char* o = &out[0];
+    if (mpfr_signbit(z)) *o++ = '-';
+    *o++ = '0';
+    *o++ = 'x';
+    *o++ = hex[static_cast<std::uint64_t>(d[nl - 1]) >> (64 - L)];
+    if (nd > 0) {
+        *o++ = '.';
+        for (long k = 0; k < nd; k += 16) {
+            std::uint64_t w = word(L + 4 * k);
+            const long n = std::min(16L, nd - k);
+            for (long j = 0; j < n; ++j, w <<= 4) *o++ = hex[w >> 60];
+        }
+    }
+    *o++ = 'p';
+    *o++ = e4 < 0 ? '-' : '+';
+    unsigned long ex = static_cast<unsigned long>(e4 < 0 ? -e4 : e4);
+    char tmp[24];
+    int t = 0;
+    do {
+        tmp[t++] = static_cast<char>('0' + ex % 10);
+        ex /= 10;
+    } while (ex);
+    while (t) *o++ = tmp[--t];
+    out.resize(static_cast<std::size_t>(o - out.data()));
+    return out;
+}
 
 bool closed_form_enclosure(const DoubleQuery& q, const ExactDiffs& e, double up, ClosedKind kind, int i, int bits,
                            Endpoint& lo, Endpoint& hi) {
@@ -370,7 +481,7 @@ bool closed_form_enclosure(const DoubleQuery& q, const ExactDiffs& e, double up,
     MpfrVar w(64);
     mpfr_sub(w, v.hi, v.lo, MPFR_RNDU);
     if (mpfr_cmp_si_2exp(w, 1, -(bits + 1)) > 0) return false;
-    std::string tl = endpoint_text(v.lo, bits, true), th = endpoint_text(v.hi, bits, false);
+    std::string tl = endpoint_text(w, v.lo, bits, true), th = endpoint_text(w, v.hi, bits, false);
     if (tl.empty() || th.empty()) return false;
     lo = Endpoint(std::move(tl));
     hi = Endpoint(std::move(th));
@@ -385,6 +496,8 @@ bool continue_in_mpfr(const DoubleQuery& q, const ExactDiffs& e, double up, cons
     const int k = std::ilogb(up);
     // The absolute accuracy of x, y that N needs: 2 rho up (|s_i| + |l_i|) <= 2^-(bits+2), |s_i|, |l_i| < 2.
     const long target = std::max<long>(64, static_cast<long>(bits) + 7 + k);
+    mpfr_prec_t pN = 64;  // step 4's largest precision
+    for (int i = 0; i < 3; ++i) pN = std::max(pN, finish_prec(q, up, i, bits));
     // The double-double box alone, when narrow enough (no Newton step, no new certificate).
     const double rmax = std::max(box.xs.r, box.ys.r);
     if (rmax == 0.0 || std::ilogb(rmax) + 1 <= -(target + 1)) {
@@ -396,20 +509,22 @@ bool continue_in_mpfr(const DoubleQuery& q, const ExactDiffs& e, double up, cons
         bx.t = t;
         bx.kx = Iv{0.0, std::ldexp(box.xs.r, static_cast<int>(t))};
         bx.ky = Iv{0.0, std::ldexp(box.ys.r, static_cast<int>(t))};
-        return finish(q, e, up, mx, my, bx, bits, want_enclosure, round, enclose, res);
+        Work w(pN);
+        return finish(w, q, e, up, mx, my, bx, bits, want_enclosure, round, enclose, res);
     }
     // Steps 1-3: Newton's method in MPFR, Krawczyk's test, inside the double-double box.
     const long mag = std::max(0, std::max(std::ilogb(std::fabs(box.x.h) + 0x1p-1000),
                                           std::ilogb(std::fabs(box.y.h) + 0x1p-1000)) + 1);
     const mpfr_prec_t pf = static_cast<mpfr_prec_t>(std::max<long>(128, target + 2 * mag + 40));
     MpfrVar mx(pf), my(pf);
+    Work w(std::max(pf + 64, pN));
     set_dd(mx, box.x);
     set_dd(my, box.y);
     long acc = -(std::ilogb(rmax) + 1) - 2;  // about the double-double point's accuracy
     for (int it = 0; it < 16 && acc < target + 8; ++it) {
         const mpfr_prec_t pw = static_cast<mpfr_prec_t>(std::min<long>(pf, 2 * acc + mag + 40));
         long step = 0;
-        if (!newton_step(mx, my, e, pw, step)) return false;
+        if (!newton_step(w, mx, my, e, pw, step)) return false;
         const long a_step = step == LONG_MIN ? LONG_MAX / 4 : -step;
         if (a_step < acc - 8) return false;  // diverging
         acc = std::min<long>(a_step == LONG_MAX / 4 ? LONG_MAX / 4 : 2 * a_step - 4, pw - mag - 16);
@@ -418,13 +533,14 @@ bool continue_in_mpfr(const DoubleQuery& q, const ExactDiffs& e, double up, cons
     mpfr_prec_round(mx, pf, MPFR_RNDN);  // exact (precision raised)
     mpfr_prec_round(my, pf, MPFR_RNDN);
     Box bx;
-    if (!krawczyk_mpfr(mx, my, e, pf, target + 1, bx)) return false;
+    if (!krawczyk_mpfr(w, mx, my, e, pf, target + 1, bx)) return false;
     // Step 3: the zero found lies in the double-double certified box, so it is the solution.
-    MpfrVar xlo(pf + 64), xhi(pf + 64), ylo(pf + 64), yhi(pf + 64);
-    add_offset(xlo, xhi, mx, bx.kx, bx.t);
-    add_offset(ylo, yhi, my, bx.ky, bx.t);
-    if (!inside(xlo, xhi, box.xs) || !inside(ylo, yhi, box.ys)) return false;
-    return finish(q, e, up, mx, my, bx, bits, want_enclosure, round, enclose, res);
+    mpfr_ptr xlo = w.lo, xhi = w.hi, ylo = w.j11, yhi = w.j12;
+    for (mpfr_ptr z : {xlo, xhi, ylo, yhi}) mpfr_set_prec(z, pf + 64);
+    add_offset(w, xlo, xhi, mx, bx.kx, bx.t);
+    add_offset(w, ylo, yhi, my, bx.ky, bx.t);
+    if (!inside(w, xlo, xhi, box.xs) || !inside(w, ylo, yhi, box.ys)) return false;
+    return finish(w, q, e, up, mx, my, bx, bits, want_enclosure, round, enclose, res);
 }
 
 }  // namespace alhazen::paths

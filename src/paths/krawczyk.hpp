@@ -36,6 +36,48 @@ struct CertifiedN {
     Iv xs, ys;  ///< the solution's (x, y) lies in this box (the certified K(X))
 };
 
+/// The invariants A = s.s, B = s.l, K = l.l as double intervals (s, l exact double-doubles:
+/// s_i in [s_i.h - |s_i.l|, s_i.h + |s_i.l|]).
+struct InvariantsIv {
+    Iv A, B, K;
+};
+
+/// Encloses A, B, K of the exact differences e (shared by the certificate and the
+/// continuation's Krawczyk test, continuation.cpp).
+ALHAZEN_INLINE InvariantsIv invariants_iv(const ExactDiffs& e) noexcept {
+    InvariantsIv v{iv_exact(0.0), iv_exact(0.0), iv_exact(0.0)};
+    for (int i = 0; i < 3; ++i) {
+        const Iv si{e.s[i].h, std::fabs(e.s[i].l)}, li{e.l[i].h, std::fabs(e.l[i].l)};
+        v.A = iv_add(v.A, iv_mul(si, si));
+        v.B = iv_add(v.B, iv_mul(si, li));
+        v.K = iv_add(v.K, iv_mul(li, li));
+    }
+    return v;
+}
+
+/// A 2x2 matrix of double intervals.
+struct Mat2Iv {
+    Iv a11, a12, a21, a22;
+};
+
+/// Encloses F's Jacobian J = [[2 (x A + y B), 2 (x B + y K)], [2 B y + R^2, 2 B x + 4 K y - R^2]]
+/// over the box xi x yi (R2: an enclosure of R^2).
+ALHAZEN_INLINE Mat2Iv jacobian_iv(const InvariantsIv& v, const Iv& R2, const Iv& xi, const Iv& yi) noexcept {
+    const Iv two{2.0, 0.0};
+    return Mat2Iv{iv_mul(two, iv_add(iv_mul(xi, v.A), iv_mul(yi, v.B))),
+                  iv_mul(two, iv_add(iv_mul(xi, v.B), iv_mul(yi, v.K))),
+                  iv_add(iv_mul(iv_mul(two, v.B), yi), R2),
+                  iv_sub(iv_add(iv_mul(iv_mul(two, v.B), xi), iv_mul(iv_mul(Iv{4.0, 0.0}, v.K), yi)), R2)};
+}
+
+/// Encloses Krawczyk's contraction I - Y J for the real matrix Y = [[Y11, Y12], [Y21, Y22]].
+ALHAZEN_INLINE Mat2Iv contraction_iv(const Mat2Iv& J, double Y11, double Y12, double Y21, double Y22) noexcept {
+    return Mat2Iv{iv_sub(iv_exact(1.0), iv_add(iv_mul_d(J.a11, Y11), iv_mul_d(J.a21, Y12))),
+                  iv_mul_d(iv_add(iv_mul_d(J.a12, Y11), iv_mul_d(J.a22, Y12)), -1.0),
+                  iv_mul_d(iv_add(iv_mul_d(J.a11, Y21), iv_mul_d(J.a21, Y22)), -1.0),
+                  iv_sub(iv_exact(1.0), iv_add(iv_mul_d(J.a12, Y21), iv_mul_d(J.a22, Y22)))};
+}
+
 /// Returns true and the enclosure of N when the certificate (1-4 above)
 /// succeeds for the approximate root (x, y) of the scaled problem.
 template <bool F>
@@ -63,13 +105,8 @@ ALHAZEN_INLINE bool certify_root(const DoubleQuery& q, const ExactDiffs& e, doub
     const Iv f1 = di_to_iv(F1), f2 = di_to_iv(F2);
 
     // Invariants as double intervals (s, l exact double-double).
-    Iv A = iv_exact(0.0), B = iv_exact(0.0), K = iv_exact(0.0);
-    for (int i = 0; i < 3; ++i) {
-        const Iv si{e.s[i].h, std::fabs(e.s[i].l)}, li{e.l[i].h, std::fabs(e.l[i].l)};
-        A = iv_add(A, iv_mul(si, si));
-        B = iv_add(B, iv_mul(si, li));
-        K = iv_add(K, iv_mul(li, li));
-    }
+    const InvariantsIv inv = invariants_iv(e);
+    const Iv &A = inv.A, &B = inv.B, &K = inv.K;
     const Iv R2i{r2dd.h, std::fabs(r2dd.l)};
 
     // Jacobian at the midpoint (approximate) and its inverse Y.
@@ -89,18 +126,12 @@ ALHAZEN_INLINE bool certify_root(const DoubleQuery& q, const ExactDiffs& e, doub
         const Iv xi = iv_add(Iv{xh, std::fabs(x.l)}, Iv{0.0, rx});
         const Iv yi = iv_add(Iv{yh, std::fabs(y.l)}, Iv{0.0, ry});
         const Iv two{2.0, 0.0};
-        const Iv J11 = iv_mul(two, iv_add(iv_mul(xi, A), iv_mul(yi, B)));
-        const Iv J12 = iv_mul(two, iv_add(iv_mul(xi, B), iv_mul(yi, K)));
-        const Iv J21 = iv_add(iv_mul(iv_mul(two, B), yi), R2i);
-        const Iv J22 = iv_sub(iv_add(iv_mul(iv_mul(two, B), xi), iv_mul(iv_mul(Iv{4.0, 0.0}, K), yi)), R2i);
-        // M = I - Y J(X)
-        const Iv M11 = iv_sub(iv_exact(1.0), iv_add(iv_mul_d(J11, Y11), iv_mul_d(J21, Y12)));
-        const Iv M12 = iv_mul_d(iv_add(iv_mul_d(J12, Y11), iv_mul_d(J22, Y12)), -1.0);
-        const Iv M21 = iv_mul_d(iv_add(iv_mul_d(J11, Y21), iv_mul_d(J21, Y22)), -1.0);
-        const Iv M22 = iv_sub(iv_exact(1.0), iv_add(iv_mul_d(J12, Y21), iv_mul_d(J22, Y22)));
+        const Mat2Iv J = jacobian_iv(inv, R2i, xi, yi);
+        const Iv &J11 = J.a11, &J12 = J.a12, &J21 = J.a21, &J22 = J.a22;
+        const Mat2Iv M = contraction_iv(J, Y11, Y12, Y21, Y22);  // I - Y J(X)
         // K(X) - m = -d + M [-rho, rho]
-        const Iv kx{-d1.m, rad_up(d1.r + iv_mag(M11) * rx + iv_mag(M12) * ry)};
-        const Iv ky{-d2.m, rad_up(d2.r + iv_mag(M21) * rx + iv_mag(M22) * ry)};
+        const Iv kx{-d1.m, rad_up(d1.r + iv_mag(M.a11) * rx + iv_mag(M.a12) * ry)};
+        const Iv ky{-d2.m, rad_up(d2.r + iv_mag(M.a21) * rx + iv_mag(M.a22) * ry)};
         if (!(iv_mag(kx) < rx && iv_mag(ky) < ry)) continue;
 
         // Unique zero in X, inside m + (kx, ky).  Selection and flags on it.

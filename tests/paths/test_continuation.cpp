@@ -20,6 +20,7 @@
 #include "alhazen/alhazen.hpp"
 #include "core/exact_solver.hpp"
 #include "datasets/families.hpp"
+#include "paths/continuation.hpp"
 #include "paths/paths_internal.hpp"
 #include "support/exact_input.hpp"
 #include "support/random.hpp"
@@ -132,4 +133,47 @@ BOOST_AUTO_TEST_CASE(continued_answers_equal_the_exact_path) {
         // the other one does not reflect), none falls back.
         if (p.f == Family::generic_mid) BOOST_TEST((t1000.continued * 10 >= t1000.cases * 9 && t1000.fallbacks == 0));
     }
+}
+
+// ra_text (the continued endpoints' text, written from the limbs) against MPFR's own printf
+// ("%Ra"), the independent method: random significands at precisions 1-2300 and exponents
+// +-3000 (every residue of the exponent mod 4, every lead-digit length, fraction digits ending
+// at every nibble offset across limb boundaries), both signs, and powers of two.
+BOOST_AUTO_TEST_CASE(ra_text_equals_mpfr_printf) {
+    const std::uint64_t seed = alhazen_test::test_seed("ra_text_equals_mpfr_printf", 0x7a11);
+    std::mt19937_64 rng(seed);
+    long checked = 0;
+    auto check = [&](mpfr_srcptr z) {
+        char* s = nullptr;
+        BOOST_REQUIRE(mpfr_asprintf(&s, "%Ra", z) >= 0 && s);
+        const std::string want(s);
+        mpfr_free_str(s);
+        const std::string got = paths::ra_text(z);
+        if (got != want) BOOST_ERROR("ra_text " << got << " vs mpfr_asprintf " << want);
+        ++checked;
+    };
+    const long n = alhazen_test::iterations(4000);
+    for (long it = 0; it < n; ++it) {
+        const mpfr_prec_t p = static_cast<mpfr_prec_t>(1 + rng() % 2300);
+        mpfr_t z;
+        mpfr_init2(z, p);
+        // Random bits, a random number of trailing zeros (so the last 1 bit lands anywhere).
+        mpz_class m = 0;
+        for (long b = 0; b < p; b += 64) m = (m << 64) + mpz_class(std::to_string(rng()));
+        m = m >> static_cast<mp_bitcnt_t>((p + 63) / 64 * 64 - p);
+        mpz_setbit(m.get_mpz_t(), static_cast<mp_bitcnt_t>(p - 1));  // exactly p bits
+        const mp_bitcnt_t tz = static_cast<mp_bitcnt_t>(rng() % static_cast<std::uint64_t>(p));
+        mpz_fdiv_q_2exp(m.get_mpz_t(), m.get_mpz_t(), tz);
+        mpz_mul_2exp(m.get_mpz_t(), m.get_mpz_t(), tz);
+        if (rng() & 1) m = -m;
+        const long e = static_cast<long>(rng() % 6001) - 3000;
+        BOOST_REQUIRE(mpfr_set_z_2exp(z, m.get_mpz_t(), e, MPFR_RNDN) == 0);  // exact: p bits
+        check(z);
+        mpfr_set_ui_2exp(z, 1, e, MPFR_RNDN);  // a power of two
+        check(z);
+        mpfr_neg(z, z, MPFR_RNDN);
+        check(z);
+        mpfr_clear(z);
+    }
+    BOOST_TEST(checked == 3 * n);
 }

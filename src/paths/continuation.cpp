@@ -42,30 +42,60 @@ mpfr_prec_t dd_prec(DD v) {
     return static_cast<mpfr_prec_t>(std::abs(std::ilogb(v.h) - std::ilogb(v.l)) + 55);
 }
 
-// z = RN_p(v) (set_dd at precision p), stored in min(p, dd_prec(v)) bits: when v fits, the
-// value is v exactly at either precision, so it is the same number; fewer limbs make the
-// products with it cheaper (MPFR rounds every result correctly: values, not storage, decide).
-void set_dd_prec(mpfr_ptr z, DD v, mpfr_prec_t p) {
-    mpfr_set_prec(z, std::min(p, dd_prec(v)));
-    set_dd(z, v);
+// The sum t0 + t1 + t2 of exact MPFR numbers, exactly: every term is a multiple of 2^lsb (lsb
+// the smallest EXP - PREC) and the sum is below 2^(emax+2), so emax - lsb + 2 bits hold it and
+// each partial sum.
+void exact_sum3(mpfr_ptr out, mpfr_srcptr t0, mpfr_srcptr t1, mpfr_srcptr t2) {
+    long emax = LONG_MIN, lsb = LONG_MAX;
+    for (mpfr_srcptr t : {t0, t1, t2})
+        if (!mpfr_zero_p(t)) {
+            emax = std::max(emax, static_cast<long>(mpfr_get_exp(t)));
+            lsb = std::min(lsb, static_cast<long>(mpfr_get_exp(t)) - static_cast<long>(mpfr_get_prec(t)));
+        }
+    mpfr_set_prec(out, emax == LONG_MIN ? 2 : static_cast<mpfr_prec_t>(std::max(2L, emax - lsb + 2)));
+    mpfr_add(out, t0, t1, MPFR_RNDN);  // exact
+    mpfr_add(out, out, t2, MPFR_RNDN);  // exact
 }
 
 // The temporaries of one continuation, allocated once (at the largest precision it uses;
-// mpfr_set_prec within the allocated size reallocates nothing) instead of per evaluation.
+// mpfr_set_prec within the allocated size reallocates nothing) instead of per evaluation, and
+// F's exact inputs: s_j, l_j in the bits they need (dd_prec), R^2 in 106 bits, and the
+// invariants A = s.s, B = s.l, K = l.l exactly.
 struct Work {
-    explicit Work(mpfr_prec_t pmax)
-        : s(pmax), l(pmax), n(pmax), nn(pmax), nl(pmax), ns(pmax), B(pmax), K(pmax), r2(pmax), f1(pmax), f2(pmax),
-          t(pmax), j11(pmax), j12(pmax), j21(pmax), j22(pmax), det(pmax), dx(pmax), dy(pmax), prod(2 * pmax + 128),
-          lo(pmax), hi(pmax), a(128), b(128), small(64) {}
-    MpfrVar s, l, n, nn, nl, ns, B, K, r2, f1, f2, t;
+    Work(const ExactDiffs& e, mpfr_prec_t pmax)
+        : s0(dd_prec(e.s[0])), s1(dd_prec(e.s[1])), s2(dd_prec(e.s[2])), l0(dd_prec(e.l[0])), l1(dd_prec(e.l[1])),
+          l2(dd_prec(e.l[2])), r2(106), A(pmax), B(pmax), K(pmax), n(pmax), nn(pmax), nl(pmax), ns(pmax), f1(pmax),
+          f2(pmax), t(pmax), j11(pmax), j12(pmax), j21(pmax), j22(pmax), det(pmax), dx(pmax), dy(pmax),
+          prod(2 * pmax + 256), lo(pmax), hi(pmax), a(128), b(128), small(64) {
+        for (int j = 0; j < 3; ++j) {
+            set_dd(s(j), e.s[j]);  // exact: dd_prec bits
+            set_dd(l(j), e.l[j]);
+        }
+        mpfr_set_d(r2, e.r, MPFR_RNDN);
+        mpfr_sqr(r2, r2, MPFR_RNDN);  // exact: 106 bits
+        // A, B, K: exact products (in lo, hi, j11: their precision sums), exact sums.
+        mpfr_ptr q[3] = {lo, hi, j11};
+        for (int k = 0; k < 3; ++k) {
+            for (int j = 0; j < 3; ++j) {
+                mpfr_srcptr u = k == 2 ? l(j) : s(j), v = k == 0 ? s(j) : l(j);
+                mpfr_set_prec(q[j], mpfr_get_prec(u) + mpfr_get_prec(v));
+                mpfr_mul(q[j], u, v, MPFR_RNDN);  // exact
+            }
+            exact_sum3(k == 0 ? A : k == 1 ? B : K, q[0], q[1], q[2]);
+        }
+    }
+    mpfr_ptr s(int j) const { return j == 0 ? s0 : j == 1 ? s1 : s2; }
+    mpfr_ptr l(int j) const { return j == 0 ? l0 : j == 1 ? l1 : l2; }
+    MpfrVar s0, s1, s2, l0, l1, l2, r2, A, B, K;  // exact
+    MpfrVar n, nn, nl, ns, f1, f2, t;
     MpfrVar j11, j12, j21, j22, det, dx, dy;
-    MpfrVar prod;          // exact products (fma below)
+    MpfrVar prod;          // exact products (fma_exact)
     MpfrVar lo, hi, a, b;  // step 4 and the box tests
     MpfrVar small;         // 64-bit scratch
 };
 
 // r = RN(a b + c) at r's precision: the product exact in w.prod (prec(a) + prec(b) bits), then one
-// correctly rounded addition: the value mpfr_fma gives, without its temporary allocation.
+// correctly rounded addition (mpfr_fma's value, without its temporary allocation).
 void fma_exact(Work& w, mpfr_ptr r, mpfr_srcptr a, mpfr_srcptr b, mpfr_srcptr c) {
     mpfr_set_prec(w.prod, mpfr_get_prec(a) + mpfr_get_prec(b));
     mpfr_mul(w.prod, a, b, MPFR_RNDN);  // exact
@@ -77,51 +107,21 @@ struct Perm {
     double p1 = 0.0, p2 = 0.0;
 };
 
-// F(x, y) at precision p in round to nearest, into w.f1, w.f2 (and N.l into w.nl); with jac,
-// also N.s, B, K (w.ns, w.B, w.K: the Jacobian's entries, approximations); with perm, the
-// expressions perm1, perm2 of the bound |F^ - F| <= 16 u perm (p >= 106: R^2 exact).  One
-// evaluation serves Newton's step (jac) and Krawczyk's residual (perm).
-bool eval_F(Work& w, mpfr_srcptr x, mpfr_srcptr y, const ExactDiffs& e, mpfr_prec_t p, bool jac, Perm* perm) {
-    mpfr_set_prec(w.n, p);
-    mpfr_set_prec(w.nn, p);
-    mpfr_set_prec(w.nl, p);
-    mpfr_set_zero(w.nn, 1);
-    mpfr_set_zero(w.nl, 1);
-    if (jac) {
-        mpfr_set_prec(w.ns, p);
-        mpfr_set_prec(w.B, p);
-        mpfr_set_prec(w.K, p);
-        mpfr_set_zero(w.ns, 1);
-        mpfr_set_zero(w.B, 1);
-        mpfr_set_zero(w.K, 1);
-    }
-    const double ax = perm ? mag_up(x) : 0.0, ay = perm ? mag_up(y) : 0.0;
-    double perm_nn = 0.0, perm_nl = 0.0;
-    for (int j = 0; j < 3; ++j) {
-        set_dd_prec(w.s, e.s[j], p);
-        set_dd_prec(w.l, e.l[j], p);
-        mpfr_mul(w.n, x, w.s, MPFR_RNDN);
-        fma_exact(w, w.n, y, w.l, w.n);
-        fma_exact(w, w.nn, w.n, w.n, w.nn);
-        fma_exact(w, w.nl, w.n, w.l, w.nl);
-        if (jac) {
-            fma_exact(w, w.ns, w.n, w.s, w.ns);
-            fma_exact(w, w.B, w.s, w.l, w.B);
-            fma_exact(w, w.K, w.l, w.l, w.K);
-        }
-        if (perm) {
-            const double pj = ax * mag_dd(e.s[j]) + ay * mag_dd(e.l[j]);
-            perm_nn += pj * pj;
-            perm_nl += pj * mag_dd(e.l[j]);
-        }
-    }
-    // R^2 = RN_p(r^2): exact in 106 bits, so kept in min(p, 106) bits (the same value).
-    mpfr_set_prec(w.r2, std::min<mpfr_prec_t>(p, 106));
-    mpfr_set_d(w.r2, e.r, MPFR_RNDN);
-    mpfr_sqr(w.r2, w.r2, MPFR_RNDN);
-    mpfr_set_prec(w.f1, p);
-    mpfr_set_prec(w.f2, p);
-    mpfr_set_prec(w.t, p);
+// F(x, y) at precision p in round to nearest through the exact invariants (continuation.hpp,
+// step 2): N.s = x A + y B, N.l = x B + y K, |N|^2 = x N.s + y N.l, F1 = |N|^2 - R^2,
+// F2 = 2 y N.l + R^2 (x - y - 1); into w.f1, w.f2 (N.s, N.l in w.ns, w.nl: the Jacobian's
+// entries).  With perm, the expressions perm1, perm2 of the bound |F^ - F| <= 16 u perm,
+// u = 2^-p (p >= 106).
+bool eval_F(Work& w, mpfr_srcptr x, mpfr_srcptr y, const ExactDiffs& e, mpfr_prec_t p, Perm* perm) {
+    for (mpfr_ptr z : {static_cast<mpfr_ptr>(w.ns), static_cast<mpfr_ptr>(w.nl), static_cast<mpfr_ptr>(w.nn),
+                       static_cast<mpfr_ptr>(w.f1), static_cast<mpfr_ptr>(w.f2), static_cast<mpfr_ptr>(w.t)})
+        mpfr_set_prec(z, p);
+    mpfr_mul(w.ns, y, w.B, MPFR_RNDN);
+    fma_exact(w, w.ns, x, w.A, w.ns);  // RN(x A + RN(y B))
+    mpfr_mul(w.nl, y, w.K, MPFR_RNDN);
+    fma_exact(w, w.nl, x, w.B, w.nl);  // RN(x B + RN(y K))
+    mpfr_mul(w.nn, y, w.nl, MPFR_RNDN);
+    fma_exact(w, w.nn, x, w.ns, w.nn);  // RN(x N.s^ + RN(y N.l^))
     mpfr_sub(w.f1, w.nn, w.r2, MPFR_RNDN);
     mpfr_sub(w.t, x, y, MPFR_RNDN);
     mpfr_sub_ui(w.t, w.t, 1, MPFR_RNDN);
@@ -129,9 +129,20 @@ bool eval_F(Work& w, mpfr_srcptr x, mpfr_srcptr y, const ExactDiffs& e, mpfr_pre
     mpfr_mul_2ui(w.f2, y, 1, MPFR_RNDN);
     fma_exact(w, w.f2, w.f2, w.nl, w.t);
     if (perm) {
+        // With X = |x|, Y = |y|: |N.s^ - N.s| <= g2 (X A + Y |B|), |N.l^ - N.l| <= g2 (X |B| + Y K),
+        // |F1^ - F1| <= g5 (X (X A + Y |B|) + Y (X |B| + Y K) + R^2) and
+        // |F2^ - F2| <= g5 (2 Y (X |B| + Y K) + R^2 (X + Y + 1)) (g_k = k u / (1 - k u) <= 16 u);
+        // X A + Y |B| <= sum_j P_j |s_j|, X |B| + Y K <= sum_j P_j |l_j| (P_j = X |s_j| + Y |l_j|),
+        // so the expressions on the s_j, l_j below bound them.
+        const double ax = mag_up(x), ay = mag_up(y);
+        double perm_nn = 0.0, perm_nl = 0.0;
+        for (int j = 0; j < 3; ++j) {
+            const double pj = ax * mag_dd(e.s[j]) + ay * mag_dd(e.l[j]);
+            perm_nn += pj * pj;
+            perm_nl += pj * mag_dd(e.l[j]);
+        }
         const double R2 = e.r * e.r * (1.0 + 0x1p-50);
-        // At most 12 (F1) and 10 (F2) roundings per term: gamma_12 <= 16 u; 1 + 2^-40 covers the
-        // roundings of these double sums (fewer than 30).
+        // 1 + 2^-40 covers the roundings of these double sums (fewer than 30).
         perm->p1 = (perm_nn + R2) * (1.0 + 0x1p-40);
         perm->p2 = (2.0 * ay * perm_nl + R2 * (ax + ay + 1.0)) * (1.0 + 0x1p-40);
         if (!std::isfinite(perm->p1) || !std::isfinite(perm->p2)) return false;
@@ -139,36 +150,43 @@ bool eval_F(Work& w, mpfr_srcptr x, mpfr_srcptr y, const ExactDiffs& e, mpfr_pre
     return true;
 }
 
-// One Newton step on F from (x, y) at precision p (approximations only; Krawczyk's test
-// checks the result).  step: the exponent of max(|dx|, |dy|) (LONG_MIN when both are 0).
-bool newton_step(Work& w, mpfr_ptr x, mpfr_ptr y, const ExactDiffs& e, mpfr_prec_t p, long& step) {
+// One Newton step on F from (x, y) (approximations only; Krawczyk's test checks the result):
+// F at precision p, the Jacobian J = [[2 N.s, 2 N.l], [2 B y + R^2, 2 N.l + 2 K y - R^2]] and
+// the solve at ph <= p (the step needs only its leading bits: relative accuracy 2^-ph of the
+// step keeps the error about 2^-(a + ph) for a step of size 2^-a), x, y updated at p.
+// step: the exponent of max(|dx|, |dy|) (LONG_MIN when both are 0).
+bool newton_step(Work& w, mpfr_ptr x, mpfr_ptr y, const ExactDiffs& e, mpfr_prec_t p, mpfr_prec_t ph, long& step) {
     mpfr_prec_round(x, p, MPFR_RNDN);
     mpfr_prec_round(y, p, MPFR_RNDN);
-    eval_F(w, x, y, e, p, true, nullptr);
+    eval_F(w, x, y, e, p, nullptr);
     for (mpfr_ptr z : {static_cast<mpfr_ptr>(w.j11), static_cast<mpfr_ptr>(w.j12), static_cast<mpfr_ptr>(w.j21),
                        static_cast<mpfr_ptr>(w.j22), static_cast<mpfr_ptr>(w.det), static_cast<mpfr_ptr>(w.dx),
-                       static_cast<mpfr_ptr>(w.dy)})
-        mpfr_set_prec(z, p);
-    // J = [[2 N.s, 2 N.l], [2 B y + R^2, 2 N.l + 2 K y - R^2]]
+                       static_cast<mpfr_ptr>(w.dy), static_cast<mpfr_ptr>(w.a), static_cast<mpfr_ptr>(w.b)})
+        mpfr_set_prec(z, ph);
+    mpfr_ptr yh = w.hi;  // y, F1, F2 to ph bits: the solve's operands
+    mpfr_set_prec(yh, ph);
+    mpfr_set(yh, y, MPFR_RNDN);
+    mpfr_prec_round(w.f1, ph, MPFR_RNDN);
+    mpfr_prec_round(w.f2, ph, MPFR_RNDN);
     mpfr_mul_2ui(w.j11, w.ns, 1, MPFR_RNDN);
     mpfr_mul_2ui(w.j12, w.nl, 1, MPFR_RNDN);
-    mpfr_mul(w.j21, w.B, y, MPFR_RNDN);
+    mpfr_mul(w.j21, w.B, yh, MPFR_RNDN);
     mpfr_mul_2ui(w.j21, w.j21, 1, MPFR_RNDN);
     mpfr_add(w.j21, w.j21, w.r2, MPFR_RNDN);
-    fma_exact(w, w.j22, w.K, y, w.nl);
+    fma_exact(w, w.j22, w.K, yh, w.nl);
     mpfr_mul_2ui(w.j22, w.j22, 1, MPFR_RNDN);
     mpfr_sub(w.j22, w.j22, w.r2, MPFR_RNDN);
     mpfr_mul(w.det, w.j11, w.j22, MPFR_RNDN);
-    mpfr_mul(w.t, w.j12, w.j21, MPFR_RNDN);
-    mpfr_sub(w.det, w.det, w.t, MPFR_RNDN);
+    mpfr_mul(w.a, w.j12, w.j21, MPFR_RNDN);
+    mpfr_sub(w.det, w.det, w.a, MPFR_RNDN);
     if (mpfr_zero_p(w.det) || !mpfr_number_p(w.det)) return false;
     mpfr_mul(w.dx, w.j22, w.f1, MPFR_RNDN);
-    mpfr_mul(w.t, w.j12, w.f2, MPFR_RNDN);
-    mpfr_sub(w.dx, w.dx, w.t, MPFR_RNDN);
+    mpfr_mul(w.a, w.j12, w.f2, MPFR_RNDN);
+    mpfr_sub(w.dx, w.dx, w.a, MPFR_RNDN);
     mpfr_div(w.dx, w.dx, w.det, MPFR_RNDN);
     mpfr_mul(w.dy, w.j11, w.f2, MPFR_RNDN);
-    mpfr_mul(w.t, w.j21, w.f1, MPFR_RNDN);
-    mpfr_sub(w.dy, w.dy, w.t, MPFR_RNDN);
+    mpfr_mul(w.b, w.j21, w.f1, MPFR_RNDN);
+    mpfr_sub(w.dy, w.dy, w.b, MPFR_RNDN);
     mpfr_div(w.dy, w.dy, w.det, MPFR_RNDN);
     mpfr_sub(x, x, w.dx, MPFR_RNDN);
     mpfr_sub(y, y, w.dy, MPFR_RNDN);
@@ -179,12 +197,12 @@ bool newton_step(Work& w, mpfr_ptr x, mpfr_ptr y, const ExactDiffs& e, mpfr_prec
     return true;
 }
 
-// F(x, y) at precision p >= 106 (R^2 exact) in round to nearest, scaled by 2^t, as double
-// intervals containing 2^t F (the a priori bound of continuation.hpp, step 2).
+// F(x, y) at precision p >= 106 in round to nearest, scaled by 2^t, as double intervals
+// containing 2^t F (the a priori bound of continuation.hpp, step 2).
 bool residual_scaled(Work& w, mpfr_srcptr x, mpfr_srcptr y, const ExactDiffs& e, mpfr_prec_t p, long t, Iv& F1,
                      Iv& F2) {
     Perm perm;
-    if (!eval_F(w, x, y, e, p, false, &perm)) return false;
+    if (!eval_F(w, x, y, e, p, &perm)) return false;
     mpfr_ptr ebound = w.small;
     mpfr_set_prec(ebound, 64);
     auto to_iv = [&](mpfr_ptr f, double pm, Iv& out) {
@@ -300,10 +318,8 @@ bool finish(Work& w, const DoubleQuery& q, const ExactDiffs& e, double up, mpfr_
         mpfr_set_prec(lo, pN);
         mpfr_set_prec(hi, pN);
         mpfr_set_prec(err, 64);
-        set_dd_prec(w.s, e.s[i], pN);
-        set_dd_prec(w.l, e.l[i], pN);
-        mpfr_mul(mid, mx, w.s, MPFR_RNDN);
-        fma_exact(w, mid, my, w.l, mid);
+        mpfr_mul(mid, mx, w.s(i), MPFR_RNDN);
+        fma_exact(w, mid, my, w.l(i), mid);
         mpfr_mul_2si(mid, mid, k, MPFR_RNDN);  // exact
         mpfr_add_d(mid, mid, c, MPFR_RNDN);
         // |mid - (C_i + up (mx s_i + my l_i))| <= 8 u (|C_i| + 2 up P_i), u = 2^-pN.
@@ -509,7 +525,7 @@ bool continue_in_mpfr(const DoubleQuery& q, const ExactDiffs& e, double up, cons
         bx.t = t;
         bx.kx = Iv{0.0, std::ldexp(box.xs.r, static_cast<int>(t))};
         bx.ky = Iv{0.0, std::ldexp(box.ys.r, static_cast<int>(t))};
-        Work w(pN);
+        Work w(e, pN);
         return finish(w, q, e, up, mx, my, bx, bits, want_enclosure, round, enclose, res);
     }
     // Steps 1-3: Newton's method in MPFR, Krawczyk's test, inside the double-double box.
@@ -517,17 +533,31 @@ bool continue_in_mpfr(const DoubleQuery& q, const ExactDiffs& e, double up, cons
                                           std::ilogb(std::fabs(box.y.h) + 0x1p-1000)) + 1);
     const mpfr_prec_t pf = static_cast<mpfr_prec_t>(std::max<long>(128, target + 2 * mag + 40));
     MpfrVar mx(pf), my(pf);
-    Work w(std::max(pf + 64, pN));
+    Work w(e, std::max(pf + 64, pN));
     set_dd(mx, box.x);
     set_dd(my, box.y);
+    // Newton's accuracy schedule, backward from the goal a_0 = target + 8, a_(k+1) = a_k / 2 + 4:
+    // from accuracy acc the next step aims at the first a_k with a_(k+1) <= acc (quadratic
+    // convergence doubles the accuracy), F at a_k + mag + 40 bits (at most pf), the Jacobian
+    // and the solve at a_k - acc + mag + 40 (the step's relative accuracy that a_k needs); acc
+    // is then re-estimated from the step's size (approximations only: step 2 proves the result).
+    const long goal = target + 8;
     long acc = -(std::ilogb(rmax) + 1) - 2;  // about the double-double point's accuracy
-    for (int it = 0; it < 16 && acc < target + 8; ++it) {
-        const mpfr_prec_t pw = static_cast<mpfr_prec_t>(std::min<long>(pf, 2 * acc + mag + 40));
+    for (int it = 0; it < 16 && acc < goal; ++it) {
+        // The box's radius understates the point's accuracy (a double-double kernel's point has
+        // about 100 bits): the first step plans on at least 96.
+        const long plan = it == 0 ? std::max(acc, 96L) : acc;
+        long next = goal;
+        while (next > 16 && next / 2 + 4 > plan) next = next / 2 + 4;
+        const mpfr_prec_t pw = static_cast<mpfr_prec_t>(std::min<long>(pf, next + mag + 40));
+        const mpfr_prec_t ph = static_cast<mpfr_prec_t>(std::min<long>(pw, std::max<long>(64, next - plan + mag + 40)));
         long step = 0;
-        if (!newton_step(w, mx, my, e, pw, step)) return false;
+        if (!newton_step(w, mx, my, e, pw, ph, step)) return false;
         const long a_step = step == LONG_MIN ? LONG_MAX / 4 : -step;
         if (a_step < acc - 8) return false;  // diverging
-        acc = std::min<long>(a_step == LONG_MAX / 4 ? LONG_MAX / 4 : 2 * a_step - 4, pw - mag - 16);
+        acc = a_step == LONG_MAX / 4
+                  ? static_cast<long>(pw) - mag - 16
+                  : std::min<long>({2 * a_step - 4, static_cast<long>(pw) - mag - 16, a_step + ph - mag - 24});
     }
     if (acc < target + 8) return false;
     mpfr_prec_round(mx, pf, MPFR_RNDN);  // exact (precision raised)

@@ -6,15 +6,21 @@
 //
 // Method, on the scaled system F = (F1, F2) of krawczyk.hpp (F1 = |x s + y l|^2 - R^2,
 // F2 = 2 y (N.l) + R^2 (x - y - 1), s, l the exact scaled differences):
-//  1. Newton's method in MPFR (approximations only) from the double-double point, the
-//     precision doubling with the accuracy, until the last step is below 2^-(target + 8),
-//     target = bits + 7 + log2(up) (the absolute accuracy of x, y that N needs);
+//  1. Newton's method in MPFR (approximations only) from the double-double point to the
+//     absolute accuracy target + 8, target = bits + 7 + log2(up) (the absolute accuracy of
+//     x, y that N needs), on a schedule taken backward from it (a_0 = target + 8,
+//     a_(k+1) = a_k / 2 + 4: each step doubles the accuracy): a step from accuracy a aiming at
+//     a_k evaluates F at a_k + mag + 40 bits and the Jacobian and the solve at a_k - a + mag + 40
+//     (the step's own relative accuracy), so only the last step's F and the residual below run
+//     at full precision.  F is evaluated through the exact invariants A = s.s, B = s.l, K = l.l
+//     (computed once, exactly): N.s = x A + y B, N.l = x B + y K, |N|^2 = x N.s + y N.l;
 //  2. Krawczyk's test at that point m with X = m + [-rho, rho]^2 (rho <= 2^-(target+1)):
-//     F(m) is evaluated in MPFR at precision pf in round to nearest with the a priori bound
-//     |F^(m) - F(m)| <= 16 u perm (u = 2^-pf; perm: the same expression on absolute values;
-//     at most 11 roundings per term, gamma_11 <= 16 u), the rest in MPFR intervals (outward
-//     rounding) at 128 bits: K(X) - m = -Y F(m) + (I - Y J(X)) [-rho, rho]^2 strictly inside
-//     [-rho, rho]^2 proves a zero of F in X, inside m + K(X) - m;
+//     F(m) is evaluated the same way at precision pf in round to nearest with the a priori bound
+//     |F^(m) - F(m)| <= 16 u perm (u = 2^-pf; at most 5 roundings per term, gamma_5 <= 16 u;
+//     perm = sum_j P_j^2 + R^2 for F1, 2 |y| sum_j P_j |l_j| + R^2 (|x| + |y| + 1) for F2 with
+//     P_j = |x s_j| + |y l_j|, which bound the same expressions on absolute values), the rest in
+//     the double intervals of interval.hpp: K(X) - m = -Y F(m) + (I - Y J(X)) [-rho, rho]^2
+//     strictly inside [-rho, rho]^2 proves a zero of F in X, inside m + K(X) - m;
 //  3. that zero is the solution: m + (K(X) - m) must lie inside the double-double certified
 //     box (krawczyk.hpp), which holds exactly one zero of F, the solution;
 //  4. N_i = C_i + up (x s_i + y l_i) as a midpoint in MPFR at pN >= log2|N_i| + bits + 12 bits

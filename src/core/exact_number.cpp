@@ -1,7 +1,9 @@
 // alhazen core — exact numbers (see exact_number.hpp for the derivation).
 #include "core/exact_number.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace alhazen::core {
@@ -23,31 +25,73 @@ mpq_class to_mpq(const Number& n) {
 
 std::string rational_text(const mpq_class& v) { return v.get_str(10); }
 
+namespace {
+
+// The exact hexadecimal text of the finite nonzero z from its limbs.  z = 0.b_0 b_1 ... 2^E
+// (b_0 = 1) in the limbs d[nl-1] (most significant) down to d[0] (bits past the precision 0);
+// P = E - 1 is the exponent of b_0.  The lead digit holds b_0 .. b_(L-1) and the exponent
+// written is P - L + 1: L = 1 for hex_text (lead digit 1), L = P - 4 floor(P/4) + 1 for
+// MPFR's "%Ra" (exponent a multiple of 4).  The fraction digits are the nibbles from b_L
+// through the last 1 bit (the last nibble zero-padded); none, and no point, when b_L .. are 0.
+std::string limb_hex(mpfr_srcptr z, bool ra) {
+    static_assert(GMP_NUMB_BITS == 64, "64-bit limbs");
+    static const char hex[] = "0123456789abcdef";
+    const mp_limb_t* d = static_cast<const mp_limb_t*>(mpfr_custom_get_significand(z));
+    const long nl = (static_cast<long>(mpfr_get_prec(z)) + 63) / 64;
+    // The 64 bits b_i .. b_(i+63) (0 past the significand), i < 64 nl.
+    auto word = [&](long i) -> std::uint64_t {
+        const long a = nl - 1 - i / 64, off = i % 64;
+        std::uint64_t w = static_cast<std::uint64_t>(d[a]) << off;
+        if (off != 0 && a > 0) w |= static_cast<std::uint64_t>(d[a - 1]) >> (64 - off);
+        return w;
+    };
+    long last = 0;  // the index of the last 1 bit (b_0 = 1)
+    for (long j = 0; j < nl; ++j)
+        if (d[j] != 0) {
+            last = (nl - 1 - j) * 64 + (63 - __builtin_ctzll(static_cast<unsigned long long>(d[j])));
+            break;
+        }
+    const long P = static_cast<long>(mpfr_get_exp(z)) - 1;
+    const long L = ra ? P - 4 * (P >= 0 ? P / 4 : -((-P + 3) / 4)) + 1 : 1;  // 1 to 4
+    const long ex = P - L + 1;
+    const long nd = last >= L ? (last - L) / 4 + 1 : 0;
+    std::string out(static_cast<std::size_t>(nd + 32), '\0');
+    char* o = &out[0];
+    if (mpfr_signbit(z)) *o++ = '-';
+    *o++ = '0';
+    *o++ = 'x';
+    *o++ = hex[static_cast<std::uint64_t>(d[nl - 1]) >> (64 - L)];
+    if (nd > 0) {
+        *o++ = '.';
+        for (long k = 0; k < nd; k += 16) {
+            std::uint64_t w = word(L + 4 * k);
+            const long n = std::min(16L, nd - k);
+            for (long j = 0; j < n; ++j, w <<= 4) *o++ = hex[w >> 60];
+        }
+    }
+    *o++ = 'p';
+    *o++ = ex < 0 ? '-' : '+';
+    unsigned long u = static_cast<unsigned long>(ex < 0 ? -ex : ex);
+    char tmp[24];
+    int t = 0;
+    do {
+        tmp[t++] = static_cast<char>('0' + u % 10);
+        u /= 10;
+    } while (u);
+    while (t) *o++ = tmp[--t];
+    out.resize(static_cast<std::size_t>(o - out.data()));
+    return out;
+}
+
+}  // namespace
+
 std::string hex_text(const mpfr_t x) {
     if (!mpfr_number_p(x)) throw std::invalid_argument("hex_text of a non-finite value");
     if (mpfr_zero_p(x)) return "0x0p+0";
-    // x = m 2^e with m odd; normalised as 0x1.<fraction>p<exponent>.
-    mpz_class m;
-    long e = mpfr_get_z_2exp(m.get_mpz_t(), x);
-    std::string sign = sgn(m) < 0 ? "-" : "";
-    m = abs(m);
-    mp_bitcnt_t tz = mpz_scan1(m.get_mpz_t(), 0);
-    mpz_fdiv_q_2exp(m.get_mpz_t(), m.get_mpz_t(), tz);
-    e += static_cast<long>(tz);
-    const long nb = static_cast<long>(mpz_sizeinbase(m.get_mpz_t(), 2));
-    const long exponent = e + nb - 1;
-    std::string out = sign + "0x1";
-    if (nb > 1) {
-        mpz_class frac = m;
-        mpz_clrbit(frac.get_mpz_t(), static_cast<mp_bitcnt_t>(nb - 1));
-        const long fbits = nb - 1, digits = (fbits + 3) / 4;
-        mpz_mul_2exp(frac.get_mpz_t(), frac.get_mpz_t(), static_cast<mp_bitcnt_t>(4 * digits - fbits));
-        std::string h = frac.get_str(16);
-        out += "." + std::string(static_cast<std::size_t>(digits) - h.size(), '0') + h;
-    }
-    out += "p" + std::string(exponent >= 0 ? "+" : "") + std::to_string(exponent);
-    return out;
+    return limb_hex(x, false);
 }
+
+std::string ra_text(mpfr_srcptr z) { return limb_hex(z, true); }
 
 bool rational_sqrt(const mpq_class& d, mpq_class& root) {
     if (sgn(d) < 0) return false;

@@ -31,6 +31,13 @@ std::string rational_text(const mpq_class& v);
 /// float ("0x1.8p+1", "-0x1p-3", "0x0p+0"); `x` must be finite.
 std::string hex_text(const mpfr_t x);
 
+/// MPFR's "%Ra" text of the finite nonzero z, byte for byte what mpfr_asprintf("%Ra") writes
+/// (tests/paths/test_continuation.cpp compares them): [-]0x<lead digit 1-f>[.<hex digits,
+/// trailing zeros dropped>]p<+|-><decimal e>, e a multiple of 4 (core::write_hex_dyadic's form
+/// for 128-bit dyadics).  hex_text and ra_text are written from z's limbs (no printf, no GMP
+/// string conversion).
+std::string ra_text(mpfr_srcptr z);
+
 /// Returns true and sets `root` when `d` (>= 0) is the square of a rational.
 bool rational_sqrt(const mpq_class& d, mpq_class& root);
 

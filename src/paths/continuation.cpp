@@ -11,6 +11,7 @@
 #include <cstring>
 #include <string>
 
+#include "core/exact_number.hpp"
 #include "core/interval.hpp"
 #include "paths/krawczyk.hpp"
 
@@ -283,14 +284,14 @@ bool inside(Work& w, mpfr_srcptr lo, mpfr_srcptr hi, const Iv& v) {
 }
 
 // The endpoint z rounded outward (down when down) to 2^-(bits+3) of its binade's grid
-// (at least 8 bits), as MPFR's "%Ra" text (ra_text).  r: scratch.
+// (at least 8 bits), as MPFR's "%Ra" text (core::ra_text).  r: scratch.
 std::string endpoint_text(mpfr_ptr r, mpfr_srcptr z, int bits, bool down) {
     if (mpfr_zero_p(z)) return "0x0p+0";  // either sign of zero: the exact path's text
     mpfr_prec_t q = static_cast<mpfr_prec_t>(mpfr_get_prec(z));
     q = std::min(q, static_cast<mpfr_prec_t>(std::max(8L, mpfr_get_exp(z) + bits + 3)));
     mpfr_set_prec(r, q);
     mpfr_set(r, z, down ? MPFR_RNDD : MPFR_RNDU);
-    return ra_text(r);
+    return core::ra_text(r);
 }
 
 // The largest precision step 4 uses for coordinate i (pN of continuation.hpp).
@@ -370,60 +371,6 @@ void iv_dd(core::Ival& z, DD v) {
 }
 
 }  // namespace
-
-std::string ra_text(mpfr_srcptr z) {
-    // z = 0.b_0 b_1 ... b_(q-1) 2^E (b_0 = 1), the bits in the limbs d[nl-1] (most significant)
-    // down to d[0]; q rounded up to whole limbs (the extra bits are 0).  With P = E - 1 the
-    // exponent of b_0, e4 = 4 floor(P/4): the lead digit is b_0 .. b_(L-1), L = P - e4 + 1, and
-    // the fraction digits are the nibbles from b_L through the last 1 bit (zero-padded).
-    static_assert(GMP_NUMB_BITS == 64, "64-bit limbs");
-    static const char hex[] = "0123456789abcdef";
-    const mp_limb_t* d = static_cast<const mp_limb_t*>(mpfr_custom_get_significand(z));
-    const long nl = (static_cast<long>(mpfr_get_prec(z)) + 63) / 64;
-    // The 64 bits b_i .. b_(i+63) (0 past the significand), i < 64 nl.
-    auto word = [&](long i) -> std::uint64_t {
-        const long a = nl - 1 - i / 64, off = i % 64;
-        std::uint64_t w = static_cast<std::uint64_t>(d[a]) << off;
-        if (off != 0 && a > 0) w |= static_cast<std::uint64_t>(d[a - 1]) >> (64 - off);
-        return w;
-    };
-    long last = 0;  // the index of the last 1 bit (b_0 = 1)
-    for (long j = 0; j < nl; ++j)
-        if (d[j] != 0) {
-            last = (nl - 1 - j) * 64 + (63 - __builtin_ctzll(static_cast<unsigned long long>(d[j])));
-            break;
-        }
-    const long P = static_cast<long>(mpfr_get_exp(z)) - 1;
-    const long e4 = 4 * (P >= 0 ? P / 4 : -((-P + 3) / 4));
-    const long L = P - e4 + 1;  // 1 to 4
-    const long nd = last >= L ? (last - L) / 4 + 1 : 0;
-    std::string out(static_cast<std::size_t>(nd + 32), '\0');
-    char* o = &out[0];
-    if (mpfr_signbit(z)) *o++ = '-';
-    *o++ = '0';
-    *o++ = 'x';
-    *o++ = hex[static_cast<std::uint64_t>(d[nl - 1]) >> (64 - L)];
-    if (nd > 0) {
-        *o++ = '.';
-        for (long k = 0; k < nd; k += 16) {
-            std::uint64_t w = word(L + 4 * k);
-            const long n = std::min(16L, nd - k);
-            for (long j = 0; j < n; ++j, w <<= 4) *o++ = hex[w >> 60];
-        }
-    }
-    *o++ = 'p';
-    *o++ = e4 < 0 ? '-' : '+';
-    unsigned long ex = static_cast<unsigned long>(e4 < 0 ? -e4 : e4);
-    char tmp[24];
-    int t = 0;
-    do {
-        tmp[t++] = static_cast<char>('0' + ex % 10);
-        ex /= 10;
-    } while (ex);
-    while (t) *o++ = tmp[--t];
-    out.resize(static_cast<std::size_t>(o - out.data()));
-    return out;
-}
 
 bool closed_form_enclosure(const DoubleQuery& q, const ExactDiffs& e, double up, ClosedKind kind, int i, int bits,
                            Endpoint& lo, Endpoint& hi) {

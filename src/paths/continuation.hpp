@@ -33,10 +33,7 @@
 // Any failed step returns false: the caller runs the exact path (its reason counted).
 #pragma once
 
-#include <mpfr.h>
-
 #include <array>
-#include <string>
 
 #include "alhazen/types.hpp"
 #include "paths/degenerate.hpp"
@@ -65,11 +62,5 @@ bool continue_in_mpfr(const DoubleQuery& q, const ExactDiffs& e, double up, cons
 /// fails (grazing answers are rational: never asked).
 bool closed_form_enclosure(const DoubleQuery& q, const ExactDiffs& e, double up, ClosedKind kind, int i, int bits,
                            Endpoint& lo, Endpoint& hi);
-
-/// MPFR's "%Ra" text of the finite nonzero z, byte for byte what mpfr_asprintf("%Ra") writes
-/// (tests/paths/test_continuation.cpp compares them), written from z's limbs without the printf
-/// machinery: [-]0x<lead digit 1-f>[.<hex digits, trailing zeros dropped>]p<+|-><decimal e>,
-/// the exponent e a multiple of 4 (as core::write_hex_dyadic for 128-bit dyadics).
-std::string ra_text(mpfr_srcptr z);
 
 }  // namespace alhazen::paths

@@ -161,6 +161,27 @@ BOOST_AUTO_TEST_CASE(hex_text_round_trip) {
         mpq_class back = exact_test::endpoint(t), want = mpq_class(m) * pow2(e);
         BOOST_TEST(back == want, t);
         if (sgn(m) != 0) BOOST_TEST(t.find("0x1") != std::string::npos, t);
+        // The normalised form built here with GMP's own conversion: "0x1", the bits after the
+        // leading 1 in hex digits (the last zero-padded), "p" and the binary exponent.
+        if (sgn(m) != 0) {
+            mpz_class a = abs(m);
+            long ea = e;
+            const mp_bitcnt_t tz = mpz_scan1(a.get_mpz_t(), 0);
+            a >>= tz;
+            ea += static_cast<long>(tz);
+            const long nb = static_cast<long>(mpz_sizeinbase(a.get_mpz_t(), 2));
+            std::string ref = std::string(sgn(m) < 0 ? "-" : "") + "0x1";
+            if (nb > 1) {
+                mpz_class f = a - (mpz_class(1) << static_cast<mp_bitcnt_t>(nb - 1));
+                const long digits = (nb - 1 + 3) / 4;
+                f <<= static_cast<mp_bitcnt_t>(4 * digits - (nb - 1));
+                const std::string h = f.get_str(16);
+                ref += "." + std::string(static_cast<std::size_t>(digits) - h.size(), '0') + h;
+            }
+            const long ex = ea + nb - 1;
+            ref += "p" + std::string(ex >= 0 ? "+" : "") + std::to_string(ex);
+            BOOST_TEST(t == ref);
+        }
     }
     mpfr_set_zero(x, 1);
     BOOST_TEST(alhazen::core::hex_text(x) == "0x0p+0");

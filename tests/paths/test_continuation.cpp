@@ -20,7 +20,7 @@
 #include "alhazen/alhazen.hpp"
 #include "core/exact_solver.hpp"
 #include "datasets/families.hpp"
-#include "paths/continuation.hpp"
+#include "core/exact_number.hpp"
 #include "paths/paths_internal.hpp"
 #include "support/exact_input.hpp"
 #include "support/random.hpp"
@@ -135,7 +135,7 @@ BOOST_AUTO_TEST_CASE(continued_answers_equal_the_exact_path) {
     }
 }
 
-// ra_text (the continued endpoints' text, written from the limbs) against MPFR's own printf
+// core::ra_text (the continued endpoints' text, written from the limbs) against MPFR's own printf
 // ("%Ra"), the independent method: random significands at precisions 1-2300 and exponents
 // +-3000 (every residue of the exponent mod 4, every lead-digit length, fraction digits ending
 // at every nibble offset across limb boundaries), both signs, and powers of two.
@@ -148,7 +148,7 @@ BOOST_AUTO_TEST_CASE(ra_text_equals_mpfr_printf) {
         BOOST_REQUIRE(mpfr_asprintf(&s, "%Ra", z) >= 0 && s);
         const std::string want(s);
         mpfr_free_str(s);
-        const std::string got = paths::ra_text(z);
+        const std::string got = core::ra_text(z);
         if (got != want) BOOST_ERROR("ra_text " << got << " vs mpfr_asprintf " << want);
         ++checked;
     };

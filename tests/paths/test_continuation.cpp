@@ -96,7 +96,7 @@ BOOST_AUTO_TEST_CASE(continued_answers_equal_the_exact_path) {
                           {Family::parallel_near, 200, 6},        {Family::repeated_root_near, 200, 6},
                           {Family::generic_mid, 0, 24},           {Family::extreme_small, 0, 12},
                           {Family::parallel, 400, 12},            {Family::pole, 400, 12},
-                          {Family::repeated_root, 200, 6}};
+                          {Family::repeated_root, 200, 6},        {Family::extreme_ratio, 0, 24}};
     for (const Plan& p : plans) {
         Tally t64, t1000;
         const long n64 = alhazen_test::iterations(p.n64), n1000 = alhazen_test::iterations(p.n1000);
@@ -132,6 +132,9 @@ BOOST_AUTO_TEST_CASE(continued_answers_equal_the_exact_path) {
         // bits 300/1000 on generic inputs: every reflecting answer is continued (measured 23 of 24;
         // the other one does not reflect), none falls back.
         if (p.f == Family::generic_mid) BOOST_TEST((t1000.continued * 10 >= t1000.cases * 9 && t1000.fallbacks == 0));
+        // extreme_ratio at bits 300/1000: Newton's schedule reaches the goal (dataset seed 1, 40
+        // queries at bits 1000: 20 fell back to the exact path before the schedule, none after).
+        if (p.f == Family::extreme_ratio) BOOST_TEST((t1000.continued * 10 >= t1000.cases * 9 && t1000.fallbacks == 0));
     }
 }
 

@@ -14,6 +14,24 @@
 // writing back what is already in the page cache (sync_file_range with
 // SYNC_FILE_RANGE_WRITE: asynchronous, no data or durability change; the
 // final fsync still decides), so the disk works while the program computes.
+// Background durability (Linux and elsewhere): starting write-back is not
+// enough.  On this machine (a virtual disk) the final fsync of a 200 MB
+// output still took 0.12-0.15 s with every range already written back
+// (sync_file_range with WAIT_AFTER on all but the last 8 MiB: 0.13 s),
+// while a 100-byte fsync takes 5-30 ms: the cost is the device's cache
+// flush, which scales with the bytes written since the previous flush.  So
+// once a file passes sync_bytes a helper thread (Syncer) calls fdatasync
+// whenever sync_bytes more were handed over since its previous call began
+// (one at a time; it only waits on the disk, its CPU is a few syscalls),
+// and the final fsync in commit() has only the tail to flush (measured in
+// a 450 MB/s writer of 200 MB: 0.12-0.14 s -> 0.01-0.03 s including the
+// join).  Durability is unchanged: commit() still fsyncs the whole file
+// after the helper stopped, and an error of a background fdatasync (which
+// Linux reports once per open file, so the final fsync might not see it
+// again) is kept and reported by commit() as a write error.  The helper
+// blocks the asynchronous signals (the program's threads see them as
+// before) and is joined before the descriptor is closed (commit, abort,
+// destructor); if it cannot be started the file is written without it.
 // Large pieces (direct_bytes or more, e.g. a pipeline chunk's output) are
 // written to the descriptor after flushing the stream, not copied through
 // its buffer (a memcpy of every output byte saved: ~385 instructions per
@@ -29,9 +47,11 @@
 
 #include <atomic>
 #include <cerrno>
+#include <condition_variable>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
+#include <thread>
 
 namespace alhazen::formats {
 
@@ -124,6 +144,49 @@ constexpr std::size_t direct_bytes = 64 << 10;
 // Bytes between two early write-back requests (file comment).
 constexpr std::uint64_t writeback_bytes = std::uint64_t{8} << 20;
 
+// Bytes handed over before the background syncer starts, and between two of
+// its fdatasync calls (file comment).
+constexpr std::uint64_t sync_bytes = std::uint64_t{8} << 20;
+
+}  // namespace
+
+// The background fdatasync helper of a large atomic file (file comment).
+// State under `m`: `handed` (bytes handed to the descriptor, announced by
+// write()), `started` (the value of `handed` when the last fdatasync
+// began), `stop`.  It syncs when handed - started >= sync_bytes; the first
+// error ends it and stays in `error`.
+struct OutputFile::Syncer {
+    explicit Syncer(int f) : fd(f) {}
+    int fd;
+    std::mutex m;
+    std::condition_variable cv;
+    std::uint64_t handed = 0, started = 0;
+    bool stop = false;
+    std::atomic<int> error{0};
+    std::atomic<std::uint64_t> syncs{0};
+    std::thread thread;
+
+    void run() {
+        std::unique_lock<std::mutex> lock(m);
+        for (;;) {
+            cv.wait(lock, [&] { return stop || handed - started >= sync_bytes; });
+            if (stop) return;
+            started = handed;
+            lock.unlock();
+            const int rc = ::fdatasync(fd);
+            const int e = errno;
+            lock.lock();
+            if (rc != 0) {
+                error.store(e ? e : EIO);
+                return;
+            }
+            syncs.fetch_add(1, std::memory_order_relaxed);
+        }
+    }
+};
+
+namespace {
+
 // Returns a stream on `fd` (just opened or duplicated; -1 when that failed,
 // errno set), or nullptr with `error` naming `path` (fd is then closed).
 std::FILE* write_through_stream(int fd, const std::string& path, std::string& error) {
@@ -174,7 +237,8 @@ int descriptor_named(std::string path) {
 OutputFile::OutputFile(OutputFile&& o) noexcept
     : path_(std::move(o.path_)), target_(std::move(o.target_)), tmp_(std::move(o.tmp_)), stream_(o.stream_),
       buffer_(std::move(o.buffer_)), kind_(o.kind_), errno_(o.errno_), slot_(o.slot_), written_(o.written_),
-      writeback_from_(o.writeback_from_) {
+      writeback_from_(o.writeback_from_), syncer_(std::move(o.syncer_)), background_syncs_(o.background_syncs_),
+      syncer_failed_(o.syncer_failed_) {
     o.stream_ = nullptr;
     o.kind_ = Kind::closed;
     o.slot_ = -1;
@@ -194,6 +258,9 @@ OutputFile& OutputFile::operator=(OutputFile&& o) noexcept {
         slot_ = o.slot_;
         written_ = o.written_;
         writeback_from_ = o.writeback_from_;
+        syncer_ = std::move(o.syncer_);
+        background_syncs_ = o.background_syncs_;
+        syncer_failed_ = o.syncer_failed_;
         o.stream_ = nullptr;
         o.kind_ = Kind::closed;
         o.slot_ = -1;
@@ -202,13 +269,33 @@ OutputFile& OutputFile::operator=(OutputFile&& o) noexcept {
     return *this;
 }
 
+OutputFile::OutputFile() = default;
+
 OutputFile::~OutputFile() { abort(); }
 
 void OutputFile::record_error(int err) noexcept {
     if (errno_ == 0) errno_ = err ? err : EIO;
 }
 
+void OutputFile::stop_syncer() noexcept {
+    if (!syncer_) return;
+    {
+        std::lock_guard<std::mutex> lock(syncer_->m);
+        syncer_->stop = true;
+    }
+    syncer_->cv.notify_one();
+    syncer_->thread.join();
+    if (const int e = syncer_->error.load()) record_error(e);
+    background_syncs_ = syncer_->syncs.load();
+    syncer_.reset();
+}
+
+std::uint64_t OutputFile::background_syncs() const noexcept {
+    return syncer_ ? syncer_->syncs.load() : background_syncs_;
+}
+
 void OutputFile::close_stream() noexcept {
+    stop_syncer();  // before the descriptor it syncs is closed
     if (stream_ && stream_ != stdout) std::fclose(stream_);
     stream_ = nullptr;
 }
@@ -228,7 +315,8 @@ bool OutputFile::open(const std::string& path, std::string& error) {
     path_ = path;
     target_.clear();
     errno_ = 0;
-    written_ = writeback_from_ = 0;
+    written_ = writeback_from_ = background_syncs_ = 0;
+    syncer_failed_ = false;
     if (path.empty()) {
         error = "empty output file name";
         return false;
@@ -374,7 +462,37 @@ bool OutputFile::write(std::string_view bytes) {
         writeback_from_ = (written_ - (written_ < buffer_size ? written_ : buffer_size)) & ~std::uint64_t{4095};
     }
 #endif
+    if (kind_ == Kind::atomic_replace && written_ >= sync_bytes) announce_to_syncer();
     return true;
+}
+
+void OutputFile::announce_to_syncer() noexcept {
+    if (!syncer_) {
+        if (syncer_failed_) return;
+        // The helper is started with the asynchronous signals blocked, so it
+        // inherits that mask and they keep going to the program's threads.
+        sigset_t block, old;
+        sigfillset(&block);
+        for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP, SIGABRT}) sigdelset(&block, sig);
+        pthread_sigmask(SIG_BLOCK, &block, &old);
+        try {
+            auto s = std::make_unique<Syncer>(fileno(stream_));
+            Syncer* raw = s.get();
+            s->thread = std::thread([raw] { raw->run(); });
+            syncer_ = std::move(s);
+        } catch (...) {
+            syncer_failed_ = true;  // no helper: the final fsync does all the work
+        }
+        pthread_sigmask(SIG_SETMASK, &old, nullptr);
+        if (!syncer_) return;
+    }
+    bool wake;
+    {
+        std::lock_guard<std::mutex> lock(syncer_->m);
+        syncer_->handed = written_;
+        wake = written_ - syncer_->started >= sync_bytes;
+    }
+    if (wake) syncer_->cv.notify_one();
 }
 
 bool OutputFile::commit(std::string& error) {
@@ -403,6 +521,8 @@ bool OutputFile::commit(std::string& error) {
         kind_ = Kind::closed;
         return true;
     }
+    stop_syncer();  // its error, if any, is now in errno_
+    if (errno_) return fail(errno_);
     if (kind_ == Kind::atomic_replace && ::fsync(fileno(stream_)) != 0) return fail(errno);
     std::FILE* f = stream_;
     stream_ = nullptr;

@@ -46,7 +46,7 @@ public:
     /// How the target is written (decided by open()).
     enum class Kind { closed, standard_output, atomic_replace, write_through };
 
-    OutputFile() = default;
+    OutputFile();
     OutputFile(const OutputFile&) = delete;
     OutputFile& operator=(const OutputFile&) = delete;
     OutputFile(OutputFile&& other) noexcept;
@@ -86,9 +86,16 @@ public:
     /// detected by commit() (ferror).  Null when not open.
     std::FILE* stream() noexcept { return stream_; }
 
+    /// Returns how many background fdatasync calls have completed (the
+    /// early durability of a large atomic file; output_file.cpp).
+    std::uint64_t background_syncs() const noexcept;
+
 private:
+    struct Syncer;
     void close_stream() noexcept;
     void record_error(int err) noexcept;
+    void stop_syncer() noexcept;
+    void announce_to_syncer() noexcept;
 
     std::string path_;     // as given
     std::string target_;   // resolved target (symlinks followed)
@@ -100,6 +107,9 @@ private:
     int slot_ = -1;        // signal-cleanup slot of tmp_
     std::uint64_t written_ = 0;         // bytes handed to the stream
     std::uint64_t writeback_from_ = 0;  // where the next early write-back starts (output_file.cpp)
+    std::unique_ptr<Syncer> syncer_;    // the background fdatasync thread (output_file.cpp)
+    std::uint64_t background_syncs_ = 0;  // its count, kept when it stopped
+    bool syncer_failed_ = false;          // it could not be started
 };
 
 /// An exclusive flock(2) on the directory holding a path's target (symlinks

@@ -43,6 +43,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <string>
 #include <thread>
@@ -222,6 +223,58 @@ BOOST_AUTO_TEST_CASE(api_abort_and_destructor_leave_the_old_file) {
     }
     BOOST_TEST(slurp_file(p) == "old\n");
     BOOST_TEST(extra_entries(dir.path, {"keep.txt"}).empty(), "temporary left behind");
+}
+
+// A large atomic file is synced in the background while it is written
+// (output_file.cpp, "Background durability"): past 8 MiB a helper thread
+// fdatasyncs, commit() still fsyncs and renames, and the published bytes are
+// exactly the bytes written (pieces of 1 MiB, the pipeline's direct writes,
+// and small ones through the stream's buffer, interleaved).  A small file
+// never starts the helper.  Moving the open file and aborting it with the
+// helper running leaves the old file and no temporary.
+BOOST_AUTO_TEST_CASE(api_large_file_synced_in_the_background) {
+    TempDir dir("outputs");
+    const std::string p = dir.file("big.bin");
+    std::string err, expected;
+    {
+        OutputFile f;
+        BOOST_REQUIRE(f.open(p, err));
+        std::string piece(std::size_t{1} << 20, '\0');
+        for (int k = 0; k < 20; ++k) {
+            for (std::size_t i = 0; i < piece.size(); ++i) piece[i] = static_cast<char>('a' + (i * 7 + static_cast<std::size_t>(k)) % 26);
+            const std::string small = "piece " + std::to_string(k) + "\n";
+            BOOST_REQUIRE(f.write(piece));
+            BOOST_REQUIRE(f.write(small));
+            expected += piece;
+            expected += small;
+        }
+        // The helper runs on its own schedule: wait (bounded) until it synced once.
+        for (int i = 0; i < 2000 && f.background_syncs() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        BOOST_TEST(f.background_syncs() >= 1u, "no background fdatasync after 20 MiB");
+        BOOST_TEST(f.commit(err), err);
+        BOOST_TEST(f.background_syncs() >= 1u);
+    }
+    BOOST_TEST((slurp_file(p) == expected), "the published file differs from the bytes written");
+    BOOST_TEST(extra_entries(dir.path, {"big.bin"}).empty(), "temporary left behind");
+    {
+        OutputFile f;
+        BOOST_REQUIRE(f.open(p, err));
+        BOOST_TEST(f.write(std::string(std::size_t{1} << 20, 'x')));
+        BOOST_TEST(f.commit(err), err);
+        BOOST_TEST(f.background_syncs() == 0u, "a 1 MiB file started the helper");
+    }
+    BOOST_TEST(slurp_file(p) == std::string(std::size_t{1} << 20, 'x'));
+    {
+        OutputFile f;
+        BOOST_REQUIRE(f.open(p, err));
+        const std::string piece(std::size_t{1} << 20, 'y');
+        for (int k = 0; k < 12; ++k) BOOST_REQUIRE(f.write(piece));
+        OutputFile g(std::move(f));  // the helper belongs to the moved-to object
+        BOOST_REQUIRE(g.write(piece));
+        g.abort();
+    }
+    BOOST_TEST(slurp_file(p) == std::string(std::size_t{1} << 20, 'x'), "abort changed the old file");
+    BOOST_TEST(extra_entries(dir.path, {"big.bin"}).empty(), "temporary left behind");
 }
 
 BOOST_AUTO_TEST_CASE(api_directory_missing_directory_and_dangling_link_are_errors) {

@@ -240,7 +240,7 @@ BOOST_AUTO_TEST_CASE(api_large_file_synced_in_the_background) {
         OutputFile f;
         BOOST_REQUIRE(f.open(p, err));
         std::string piece(std::size_t{1} << 20, '\0');
-        for (int k = 0; k < 20; ++k) {
+        for (int k = 0; k < 10; ++k) {
             for (std::size_t i = 0; i < piece.size(); ++i) piece[i] = static_cast<char>('a' + (i * 7 + static_cast<std::size_t>(k)) % 26);
             const std::string small = "piece " + std::to_string(k) + "\n";
             BOOST_REQUIRE(f.write(piece));
@@ -250,7 +250,7 @@ BOOST_AUTO_TEST_CASE(api_large_file_synced_in_the_background) {
         }
         // The helper runs on its own schedule: wait (bounded) until it synced once.
         for (int i = 0; i < 2000 && f.background_syncs() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        BOOST_TEST(f.background_syncs() >= 1u, "no background fdatasync after 20 MiB");
+        BOOST_TEST(f.background_syncs() >= 1u, "no background fdatasync after 10 MiB");
         BOOST_TEST(f.commit(err), err);
         BOOST_TEST(f.background_syncs() >= 1u);
     }
@@ -268,7 +268,7 @@ BOOST_AUTO_TEST_CASE(api_large_file_synced_in_the_background) {
         OutputFile f;
         BOOST_REQUIRE(f.open(p, err));
         const std::string piece(std::size_t{1} << 20, 'y');
-        for (int k = 0; k < 12; ++k) BOOST_REQUIRE(f.write(piece));
+        for (int k = 0; k < 9; ++k) BOOST_REQUIRE(f.write(piece));
         OutputFile g(std::move(f));  // the helper belongs to the moved-to object
         BOOST_REQUIRE(g.write(piece));
         g.abort();

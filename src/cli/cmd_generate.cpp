@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "cli/app.hpp"
 #include "cli/command.hpp"
@@ -29,6 +30,7 @@ constexpr std::uint64_t max_count = 1000000000000ULL;  // records per family
 
 const char* const generate_text =
     "Usage: alhazen generate [OPTIONS]\n"
+    "       alhazen generate --combine-shards SHARD.manifest.json... [--data WHOLE] [-o OUT]\n"
     "\n"
     "Writes a certified reference dataset: for each chosen family, --count records whose\n"
     "inputs are exact binary64 values and whose answers (status, flags, correctly\n"
@@ -59,7 +61,84 @@ std::string human(double v) {
     return buf;
 }
 
+const char* const combine_text =
+    "Usage: alhazen generate --combine-shards SHARD.manifest.json... [--data WHOLE] [-o OUT]\n"
+    "\n"
+    "Writes one manifest for the whole dataset of a sharded run (the shard files\n"
+    "concatenated in k order, 'cat shard_1 ... shard_N', which is byte for byte the\n"
+    "unsharded output): the whole file's XXH3-64 (what 'xxhsum -H3 WHOLE' prints) and\n"
+    "every shard's record range, byte range and XXH3.  The manifests may be given in any\n"
+    "order; they must be shards 1..N of one run.  The data are read once: WHOLE, cut at\n"
+    "the shards' byte counts, or else each shard's data file next to its manifest; every\n"
+    "shard's bytes, records and XXH3 must match its manifest.  'alhazen verify\n"
+    "--check-manifest OUT [WHOLE]' checks the whole and every shard's range.\n";
+
+// `generate --combine-shards M...` (datasets::combine_shard_manifests): the
+// manifest to --output; a mismatch report on stderr; exit 0 written, 1 a
+// shard differs from its manifest or a write error, 2 usage or unusable.
+int run_combine_shards(int argc, char** argv) {
+    std::vector<std::string> manifests;
+    std::string data, data_file, output = "-";
+    bool combine = false;
+    // The manifests are every argument that is neither an option nor an
+    // option's value (App takes single positionals only); the rest is App's.
+    std::vector<char*> rest{argv[0]};
+    bool positional_only = false;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (positional_only || a == "-" || a.empty() || a[0] != '-') {
+            manifests.push_back(a);
+            continue;
+        }
+        if (a == "--") {
+            positional_only = true;
+            continue;
+        }
+        rest.push_back(argv[i]);
+        if ((a == "--data" || a == "--data-file" || a == "-o" || a == "--output") && i + 1 < argc) rest.push_back(argv[++i]);
+    }
+    std::string listed;  // for the help text only: the manifests were collected above
+    App app("generate", combine_text);
+    app.positional("SHARD_MANIFEST...", listed, "the shards' manifests (any order)");
+    app.flag("--combine-shards", combine, "this mode");
+    app.text("--data", "WHOLE", data, "the concatenated data file (default: the shards' own files)");
+    app.text("--data-file", "NAME", data_file,
+             "the data_file the manifest names (default: WHOLE's name, else OUT's\n"
+             "name without .manifest.json, else none)");
+    app.add_output(output, "the whole manifest");
+    app.set_epilog(
+        "Exit status: 0 written; 1 a shard's data differ from its manifest (stderr names the\n"
+        "shard), or a write error; 2 usage error, or manifests that cannot be read or are not\n"
+        "the shards 1..N of one run (a gap, an overlap, a duplicate, other parameters).\n");
+    if (int rc = app.parse(static_cast<int>(rest.size()), rest.data()); rc >= 0) return rc;
+    if (manifests.empty()) return app.usage_error("give the shards' manifests");
+    auto base = [](const std::string& p) { return p.rfind('/') == std::string::npos ? p : p.substr(p.rfind('/') + 1); };
+    if (!app.given("--data-file")) {
+        const std::string suffix = ".manifest.json";
+        if (!data.empty())
+            data_file = base(data);
+        else if (output != "-" && output.size() > suffix.size() &&
+                 output.compare(output.size() - suffix.size(), suffix.size(), suffix) == 0)
+            data_file = base(output.substr(0, output.size() - suffix.size()));
+    }
+    std::string manifest, report, err;
+    const datasets::CombineVerdict v = datasets::combine_shard_manifests(manifests, data, data_file, manifest, report, err);
+    if (v == datasets::CombineVerdict::unusable) return app.fail(err, exit_usage);
+    if (v == datasets::CombineVerdict::mismatch) {
+        std::fputs(report.c_str(), stderr);
+        return app.fail("not combined: a shard's data differ from its manifest");
+    }
+    Output out(app);
+    if (!out.open(output)) return exit_failure;
+    out.write(manifest);
+    return out.finish() ? exit_ok : exit_failure;
+}
+
 int run_generate(int argc, char** argv) {
+    for (int i = 1; i < argc; ++i) {
+        if (std::strcmp(argv[i], "--") == 0) break;
+        if (std::strcmp(argv[i], "--combine-shards") == 0) return run_combine_shards(argc, argv);
+    }
     datasets::GenerateOptions opt;
     std::string output, manifest;
     bool list = false, progress_on = false, progress_off = false;

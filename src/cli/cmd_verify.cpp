@@ -54,7 +54,8 @@ const char* const verify_text =
     "\n"
     "With --check-manifest: checks that DATA (default: the manifest's data_file, next to\n"
     "the manifest) has the manifest's byte count, record count and checksum (XXH3-64, the\n"
-    "value 'xxhsum -H3 DATA' prints; FNV-1a 64 in version 1 manifests).\n";
+    "value 'xxhsum -H3 DATA' prints; FNV-1a 64 in version 1 manifests); a whole-dataset\n"
+    "manifest ('alhazen generate --combine-shards') also has every shard's byte range checked.\n";
 
 const char* const verify_epilog =
     "Verdict: FAIL when a record has no answer (unless --allow-missing), when an answer is\n"

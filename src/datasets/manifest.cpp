@@ -21,6 +21,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -61,6 +62,69 @@ const char* file_kind(mode_t m) {
     if (S_ISSOCK(m)) return "a socket";
     if (S_ISFIFO(m)) return "a FIFO";
     return "not a regular file";
+}
+
+bool hex16_text(const JsonValue* v) {
+    bool hex = v && v->is_string() && v->text.size() == 16;
+    for (std::size_t i = 0; hex && i < 16; ++i)
+        hex = (v->text[i] >= '0' && v->text[i] <= '9') || (v->text[i] >= 'a' && v->text[i] <= 'f');
+    return hex;
+}
+
+// A whole-dataset manifest's "shards" (manifest.hpp, parse_manifest): each
+// item's fields, then the chain: k = 1..n in order, records from the
+// manifest's first_index to its end_index, bytes from offset 0, sums equal to
+// the manifest's bytes and records.
+bool parse_shard_list(const JsonValue& shards, ManifestInfo& out, std::string& error) {
+    if (!shards.is_array() || shards.items.empty()) return error = "field 'shards' is not a non-empty array", false;
+    if (out.version != 2) return error = "field 'shards' needs manifest_version 2 (XXH3-64)", false;
+    std::uint64_t next_first = out.first_index, next_offset = 0, records = 0;
+    for (std::size_t i = 0; i < shards.items.size(); ++i) {
+        const JsonValue& it = shards.items[i];
+        const std::string where = "field 'shards' item " + std::to_string(i + 1);
+        ShardEntry e;
+        if (!it.is_object() || !uint_field(it.find("k"), e.k) || !uint_field(it.find("n"), e.n) ||
+            !uint_field(it.find("first_index"), e.first_index) || !uint_field(it.find("end_index"), e.end_index) ||
+            !uint_field(it.find("offset"), e.offset) || !uint_field(it.find("bytes"), e.bytes) ||
+            !uint_field(it.find("records"), e.records))
+            return error = where + ": 'k', 'n', 'first_index', 'end_index', 'offset', 'bytes' and 'records' must be integers",
+                   false;
+        const JsonValue* sum = it.find("checksum");
+        const JsonValue* alg = sum && sum->is_object() ? sum->find("algorithm") : nullptr;
+        if (!alg || !alg->is_string() || alg->text != "xxh3_64" || !hex16_text(sum->find("value")))
+            return error = where + ": 'checksum' must be {\"algorithm\": \"xxh3_64\", \"value\": <16 lowercase hex digits>}",
+                   false;
+        e.checksum_value = sum->find("value")->text;
+        if (const JsonValue* df = it.find("data_file"); df && df->is_string()) e.data_file = df->text;
+        const std::string name = "shard " + std::to_string(e.k) + "/" + std::to_string(e.n);
+        if (e.n != shards.items.size() || e.k != i + 1)
+            return error = where + " is " + name + ", but the list has " + std::to_string(shards.items.size()) +
+                           " items, so item " + std::to_string(i + 1) + " must be shard " + std::to_string(i + 1) + "/" +
+                           std::to_string(shards.items.size()),
+                   false;
+        if (e.first_index != next_first || e.end_index < e.first_index)
+            return error = where + " (" + name + ") starts at record " + std::to_string(e.first_index) + ", not at " +
+                           std::to_string(next_first) + " where the previous range ended (a gap or an overlap)",
+                   false;
+        if (e.offset != next_offset)
+            return error = where + " (" + name + ") starts at byte " + std::to_string(e.offset) + ", not at " +
+                           std::to_string(next_offset) + " where the previous shard's bytes ended",
+                   false;
+        next_first = e.end_index;
+        next_offset = e.offset + e.bytes;
+        records += e.records;
+        out.shards.push_back(e);
+    }
+    if (out.shard_n != 0 && next_first != out.end_index)
+        return error = "field 'shards': the shards' records end at " + std::to_string(next_first) + ", the manifest's at " +
+                       std::to_string(out.end_index),
+               false;
+    if (next_offset != out.bytes || records != out.records)
+        return error = "field 'shards': the shards' bytes and records (" + std::to_string(next_offset) + ", " +
+                       std::to_string(records) + ") do not add up to the manifest's (" + std::to_string(out.bytes) +
+                       ", " + std::to_string(out.records) + ")",
+               false;
+    return true;
 }
 
 }  // namespace
@@ -149,6 +213,7 @@ bool parse_manifest(std::string_view text, ManifestInfo& out, std::string& error
         hex = (val->text[i] >= '0' && val->text[i] <= '9') || (val->text[i] >= 'a' && val->text[i] <= 'f');
     if (!hex) return error = "field 'checksum.value' missing or not 16 lowercase hex digits", false;
     out.checksum_value = val->text;
+    if (const JsonValue* shards = m.find("shards")) return parse_shard_list(*shards, out, error);
     return true;
 }
 
@@ -207,26 +272,15 @@ bool read_small_file(const std::string& path, std::size_t limit, std::string& ou
     return true;
 }
 
-bool compute_data_facts(const std::string& path, const std::string& format, std::uint64_t shard_k,
-                        const std::string& algorithm, DataFacts& out, std::string& error) {
-    if (std::string p = input_file_problem(path, true); !p.empty() || path == "-")
-        return error = p.empty() ? std::string("the data file must be named") : p, false;
-    int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) return error = "cannot open data file '" + path + "': " + std::strerror(errno), false;
-    (void)::posix_fadvise(fd, 0, 0, POSIX_FADV_SEQUENTIAL);
-    const bool fnv = algorithm == "fnv1a64";
-    Xxh3Stream xxh;
-    std::uint64_t h = fnv1a_init, n = 0, lines = 0;
+namespace {
+
+// Non-blank lines of a stream fed in pieces (compute_data_facts): a '\n'
+// ends one when a character precedes it on its line.
+struct LineCount {
+    std::uint64_t lines = 0;
     bool line_has_text = false;  // the current line (since the last '\n') has a character
-    const std::string read_error = read_chunks(fd, [&](const char* data, std::size_t got) {
-        if (fnv)
-            h = fnv1a_update(h, data, got);
-        else
-            xxh.update(data, got);
-        n += got;
-        // Non-empty lines: a '\n' ends one when a character precedes it on its line.
-        const char* p = data;
-        const char* const e = data + got;
+    void feed(const char* p, std::size_t n) noexcept {
+        const char* const e = p + n;
         while (p < e) {
             const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(e - p)));
             if (!nl) {
@@ -237,6 +291,83 @@ bool compute_data_facts(const std::string& path, const std::string& format, std:
             line_has_text = false;
             p = nl + 1;
         }
+    }
+    std::uint64_t total() const noexcept { return lines + (line_has_text ? 1 : 0); }
+};
+
+// The facts of consecutive byte ranges of a stream (ranges chain from 0:
+// parse_shard_list); bytes past the last range belong to none.
+class RangeFacts {
+public:
+    RangeFacts(const std::vector<ShardEntry>& r, const std::string& format) : r_(r), csv_(format == "csv") {}
+    void feed(const char* p, std::size_t n) {
+        while (i_ < r_.size()) {
+            const std::uint64_t end = r_[i_].offset + r_[i_].bytes;
+            const std::size_t take = static_cast<std::size_t>(std::min<std::uint64_t>(n, end - at_));
+            if (take) {
+                h_.update(p, take);
+                lc_.feed(p, take);
+                at_ += take;
+                p += take;
+                n -= take;
+            }
+            if (at_ < end) return;  // the piece ended inside range i_
+            finish();
+        }
+    }
+    // Closes the ranges the stream did not complete.
+    std::vector<DataFacts> done() {
+        while (i_ < r_.size()) finish();
+        return std::move(out_);
+    }
+
+private:
+    void finish() {
+        DataFacts f;
+        f.bytes = at_ > r_[i_].offset ? at_ - r_[i_].offset : 0;
+        f.records = lc_.total();
+        if (csv_ && r_[i_].k == 1 && f.records > 0) --f.records;  // the header row
+        f.checksum = hex16(h_.digest());
+        out_.push_back(std::move(f));
+        h_.reset();
+        lc_ = LineCount{};
+        if (at_ < r_[i_].offset + r_[i_].bytes && i_ + 1 < r_.size()) at_ = r_[i_ + 1].offset;  // nothing more comes
+        ++i_;
+    }
+    const std::vector<ShardEntry>& r_;
+    bool csv_;
+    std::size_t i_ = 0;
+    std::uint64_t at_ = 0;
+    Xxh3Stream h_;
+    LineCount lc_;
+    std::vector<DataFacts> out_;
+};
+
+}  // namespace
+
+bool compute_data_facts(const std::string& path, const std::string& format, std::uint64_t shard_k,
+                        const std::string& algorithm, DataFacts& out, std::string& error,
+                        const std::vector<ShardEntry>* ranges, Xxh3Stream* also) {
+    if (std::string p = input_file_problem(path, true); !p.empty() || path == "-")
+        return error = p.empty() ? std::string("the data file must be named") : p, false;
+    int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return error = "cannot open data file '" + path + "': " + std::strerror(errno), false;
+    (void)::posix_fadvise(fd, 0, 0, POSIX_FADV_SEQUENTIAL);
+    const bool fnv = algorithm == "fnv1a64";
+    Xxh3Stream xxh;
+    std::uint64_t h = fnv1a_init, n = 0;
+    LineCount lc;
+    static const std::vector<ShardEntry> no_ranges;
+    RangeFacts rf(ranges ? *ranges : no_ranges, format);
+    const std::string read_error = read_chunks(fd, [&](const char* data, std::size_t got) {
+        if (fnv)
+            h = fnv1a_update(h, data, got);
+        else
+            xxh.update(data, got);
+        n += got;
+        lc.feed(data, got);
+        if (ranges) rf.feed(data, got);
+        if (also) also->update(data, got);
         return true;
     });
     if (!read_error.empty()) {
@@ -244,11 +375,12 @@ bool compute_data_facts(const std::string& path, const std::string& format, std:
         return error = "cannot read data file '" + path + "': " + read_error, false;
     }
     ::close(fd);
-    lines += line_has_text;
+    std::uint64_t lines = lc.total();
     if (format == "csv" && shard_k == 1 && lines > 0) --lines;  // the header row
     out.bytes = n;
     out.records = lines;
     out.checksum = hex16(fnv ? h : xxh.digest());
+    out.ranges = rf.done();
     return true;
 }
 
@@ -307,7 +439,8 @@ ManifestVerdict check_manifest(const std::string& manifest, std::string data, st
         data = (manifest.find('/') == std::string::npos ? "" : manifest.substr(0, manifest.rfind('/') + 1)) + base;
     }
     DataFacts facts;
-    if (!compute_data_facts(data, m.format, m.shard_k, m.checksum_algorithm, facts, err))
+    if (!compute_data_facts(data, m.format, m.shard_k, m.checksum_algorithm, facts, err,
+                            m.shards.empty() ? nullptr : &m.shards))
         return error = err, ManifestVerdict::unusable;
     report.clear();
     report += "data      " + data + " (shard " + std::to_string(m.shard_k);
@@ -327,13 +460,32 @@ ManifestVerdict check_manifest(const std::string& manifest, std::string data, st
     check("bytes", std::to_string(m.bytes), std::to_string(facts.bytes));
     check("records", std::to_string(m.records), std::to_string(facts.records));
     check("checksum", m.checksum_value, facts.checksum);
+    // A whole-dataset manifest: every shard's byte range on its own line.
+    std::string bad_shards;
+    for (std::size_t i = 0; i < m.shards.size() && i < facts.ranges.size(); ++i) {
+        const ShardEntry& e = m.shards[i];
+        const DataFacts& f = facts.ranges[i];
+        const bool same = f.bytes == e.bytes && f.records == e.records && f.checksum == e.checksum_value;
+        const std::string where = "shard " + std::to_string(e.k) + "/" + std::to_string(e.n) + ": bytes [" +
+                                  std::to_string(e.offset) + ", " + std::to_string(e.offset + e.bytes) + "), records [" +
+                                  std::to_string(e.first_index) + ", " + std::to_string(e.end_index) + ")";
+        report += where + ", checksum manifest " + e.checksum_value + " file " + f.checksum;
+        if (f.bytes != e.bytes) report += ", bytes in the file " + std::to_string(f.bytes);
+        if (f.records != e.records)
+            report += ", records manifest " + std::to_string(e.records) + " file " + std::to_string(f.records);
+        report += same ? "  ok\n" : "  MISMATCH\n";
+        if (!same) bad_shards += (bad_shards.empty() ? "" : "; ") + where;
+    }
     report += m.version == 1 ? "algorithm fnv1a64 (FNV-1a 64; manifest version 1)\n"
                              : "algorithm xxh3_64 (XXH3-64, the value `xxhsum -H3 DATA` prints; manifest version 2)\n";
-    if (differ.empty()) {
+    if (differ.empty() && bad_shards.empty()) {
         report += "result: PASS\n";
         return ManifestVerdict::pass;
     }
-    report += "result: FAIL (" + differ + " of the data file differ from the manifest)\n";
+    report += "result: FAIL (";
+    if (!differ.empty()) report += differ + " of the data file differ from the manifest";
+    if (!bad_shards.empty()) report += std::string(differ.empty() ? "" : "; ") + "differing " + bad_shards;
+    report += ")\n";
     return ManifestVerdict::mismatch;
 }
 

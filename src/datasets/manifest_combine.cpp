@@ -274,7 +274,8 @@ CombineVerdict combine_shard_manifests(const std::vector<std::string>& manifests
             for (const auto& [key, val] : cs->members) {
                 std::uint64_t v = 0;
                 if (!uint_of(&val, v)) continue;
-                auto at = std::find_if(stats.begin(), stats.end(), [&](const auto& p) { return p.first == key; });
+                const auto& name = key;  // a structured binding cannot be captured in C++17 (clang)
+                auto at = std::find_if(stats.begin(), stats.end(), [&](const auto& p) { return p.first == name; });
                 if (at == stats.end())
                     stats.emplace_back(key, v);
                 else

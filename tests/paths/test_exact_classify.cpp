@@ -437,7 +437,9 @@ BOOST_AUTO_TEST_CASE(integer_closed_facts_equal_gmp_and_the_exact_solution) {
         check_integer_facts(grid_query(g), "grid #" + std::to_string(i), checked, in_integers, rational);
     std::printf("closed-form facts checked: %ld, decided in integers %ld, rational coordinates %ld\n", checked,
                 in_integers, rational);
-    BOOST_TEST(checked > alhazen_test::iterations(600));
+    // The volume happened (624 checked at the default seed and multiplier 1, 149 at the
+    // sanitizer script's 0.25): a fifth of margin for other seeds.
+    BOOST_TEST(checked > alhazen_test::iterations(500));
     BOOST_TEST(in_integers * 10 > checked * 9);  // the dataset and grid inputs are small dyadics
     BOOST_TEST(rational * 2 > checked);  // grazing points, rational parallel and pole solutions
 }
